@@ -95,6 +95,25 @@ def test_ite_with_any_condition(ntc, ntg, nth):
     assert close(to_array(m.ite(c & g, 1.0, h), n), np.where(prod != 0, 1.0, brute(nth[1], n)))
 
 
+def test_extremum_abstraction_returning_a_cofactor_keeps_reference_counts():
+    # max over x5 (the bottom variable) of ite(x5, g, g - 1) is the cofactor g, new
+    # nodes that only the abstraction referenced: dropping that reference before taking
+    # the result's corrupted CUDD's counts (found by value iteration)
+    m = manager()
+    xs = m.vars(range(6))
+    for op, other in (("max", -1.0), ("min", 1.0)):
+        g = xs[0] * 0.5 + xs[1] * xs[2] * 0.25 + xs[3] * 0.125 + xs[4] * 0.0625
+        f = m.ite(xs[5], g, g + other)
+        del g
+        m.collect_garbage()
+        r = f.max_abstract([5]) if op == "max" else f.min_abstract([5])
+        del f
+        m.collect_garbage()
+        assert m.consistent()
+        assert r.eval({i: 1 for i in range(6)}) == 0.5 + 0.25 + 0.125 + 0.0625
+        assert 5 not in r.support()
+
+
 @DD
 @given(functions(), st.data())
 def test_abstractions_over_random_subsets(nt, data):

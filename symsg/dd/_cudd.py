@@ -76,6 +76,7 @@ SIGNATURES: dict[str, tuple[object, list[object]]] = {
     "Cudd_ReadKeys": (c_uint, [P]),
     "Cudd_ReadDead": (c_uint, [P]),
     "Cudd_CheckZeroRef": (c_int, [P]),
+    "Cudd_DebugCheck": (c_int, [P]),
     "Cudd_SetMaxMemory": (c_size_t, [P, c_size_t]),
     "Cudd_ReadMaxMemory": (c_size_t, [P]),
     "Cudd_ReadErrorCode": (c_int, [P]),

@@ -364,11 +364,15 @@ class Add:
                     raise m._failure()
                 _ref(f0)
                 r = _apply(p, op, f1, f0)
+                if r is not None:
+                    # reference the result first: it may be f1 or f0 itself, and a node
+                    # whose count drops to 0 loses its children's references (a later
+                    # Cudd_Ref revives the node, not its children, nor CUDD's dead count)
+                    _ref(r)
                 _deref(p, f1)
                 _deref(p, f0)
                 if r is None:
                     raise m._failure()
-                _ref(r)
                 _deref(p, f)
                 f = r
                 if m._guard:

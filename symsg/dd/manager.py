@@ -438,6 +438,11 @@ class Manager:
         """Free dead nodes now (and clear the computed table); returns nodes freed."""
         return lib.cuddGarbageCollect(self._ptr, 1)
 
+    def consistent(self) -> bool:
+        """CUDD's own check of the unique table and reference counts (Cudd_DebugCheck; it
+        prints what it finds to stderr). For tests: a reference-counting slip shows here."""
+        return lib.Cudd_DebugCheck(self._ptr) == 0
+
     def live_nodes(self) -> int:
         """Nodes referenced (directly or below) by live ADDs, constants and variables included."""
         p = self._ptr
