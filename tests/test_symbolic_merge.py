@@ -39,7 +39,9 @@ def _summary(game, merge: bool) -> dict:
         out[f"as{p}"] = y.count_minterms(n)
         out[f"attr{p}_has_initial"] = (a & ctx.initial) != ctx.enc.zero
     for obj in ("pmax", "pmin", "rmin"):
-        res = engine.solve(game, obj, merge=merge)
+        # sound bounds: plain iteration's stopping point depends on the sweep schedule,
+        # which merging changes (batches are formed from the groups)
+        res = engine.solve(game, obj, merge=merge, sound=True)
         out[obj] = res.value
         out[obj + "_strategy"] = res.stats["strategy_value"]
     return out

@@ -7,16 +7,18 @@ expected-cost objectives, masks the choices a player may not take (-inf
 before a max, +inf before a min, storm's convention) and keeps a running max
 for the maximising player's states and a running min for the other's.
 
-Plain iteration (:func:`value_iteration`) stops when successive iterates
-differ by less than epsilon everywhere: no error bound (``certified=False``).
+Plain iteration (:func:`value_iteration`) iterates from below by
+Gauss-Seidel sweeps (:class:`Sweeps`: chained, batch by batch, like the
+qualitative fixpoints) and stops when successive sweeps differ by less than
+epsilon everywhere: no error bound (``certified=False``).
 
 Sound iteration (:func:`sound_iteration`) follows optimistic value iteration
 (Hartmanns and Kaminski, "Optimistic Value Iteration", CAV 2020): iterate from
-below, guess an upper bound ``u = l + delta``, and accept it only once
+below (by sweeps), guess an upper bound ``u = l + delta``, and accept it only once
 ``B(u) <= u`` holds everywhere on the maybe states; then ``u`` bounds the least
 fixpoint (the value) from above by Knaster-Tarski, and so do all further
-``B^k(u)``, which descend while ``l`` ascends until ``u - l <= epsilon`` at
-the initial state. This needs no end-component analysis: an inductive upper
+``B^k(u)`` (Jacobi steps: the check needs ``B`` itself), which descend while
+``l`` ascends until ``u - l <= epsilon`` at the initial state. This needs no end-component analysis: an inductive upper
 bound is sound in stochastic games as in MDPs, whereas the greatest fixpoint
 reached from the trivial bound is not (the end-component problem that
 KKKW CAV 2018 deflate away).
@@ -26,8 +28,10 @@ from __future__ import annotations
 
 import logging
 import math
+import time
 
 from .context import Context
+from .transitions import batches_by_shape, interleave, split_connectors
 
 log = logging.getLogger(__name__)
 
@@ -57,17 +61,126 @@ def bellman(ctx: Context, v, guards, maxer: int, reward: bool):
     return m.ite(ctx.turn_is(maxer), mx, mn)
 
 
+class Sweeps:
+    """Gauss-Seidel sweeps of the lower iteration (values ascend from a sub-fixpoint).
+
+    A sweep applies the maximiser's groups batch by batch, as the chained
+    qualitative fixpoints do (``qualitative._batches``: reverse group order,
+    batched by the variables they change, the widest batch -- the moves --
+    after every other batch), each as a running maximum ``v := max(v, Q_b)``
+    on the maximiser's maybe states, and after every batch updates the
+    minimiser's maybe states in full (``min`` over all its choices: a
+    minimum cannot be taken piecewise from below). One sweep then follows a
+    whole plan backwards instead of one step of it.
+
+    Soundness: from ``v <= B(v)`` (``v0`` is 0 or 1 on Prob1, below the value)
+    every update sets a state to a value ``<= B(v')(s)`` for the current
+    ``v' >= v``, so iterates stay sub-fixpoints below the least fixpoint, and
+    a sweep is at least one Jacobi step (each state sees all its choices
+    computed from values ``>= v``): the sweeps converge to the value at
+    least as fast as ``v := B(v)``.
+
+    Why: on pickplace-lost the Jacobi iterates ``B^k(v0)`` are "reach within
+    k steps" values, which depend on the whole configuration until k passes
+    the plan length: at 5 objects x 8 locations the value ADD grows from 2.4e3
+    nodes (converged) to 2.9e5 around iteration 40, and those ~80 iterations
+    took 200 of the 238 s. Chained sweeps pass that phase in ~20 sweeps of at
+    most 7.3e4 nodes. Measured at 4 x 8 (epsilon 1e-7, iteration only): Jacobi
+    528 iterations 35.2 s, Gauss-Seidel by player (``"gauss-seidel"``: one
+    batch of all the maximiser's groups) 265 sweeps 30.5 s, chained 61 sweeps
+    18.6 s; switching from chained to Gauss-Seidel sweeps once the ADD was
+    stable regrew it (8e3 -> 2.9e4 nodes: 30 s), so the sweeps stay chained.
+    Past the peak a chained sweep does 12 minimiser updates for ~5 Jacobi
+    steps of progress on the slow part (the human's 5% chance of quitting
+    per move): that tail is what is left.
+    """
+
+    def __init__(self, ctx: Context, maybe, guards, maxer: int, reward: bool,
+                 mode: str = "chained"):
+        if mode not in SWEEPS:
+            raise ValueError(f"unknown sweep mode {mode!r}: one of {', '.join(SWEEPS)}")
+        self.ctx = ctx
+        self.maybe = maybe
+        self.guards = guards
+        self.reward = reward
+        self.maxer = maxer
+        self.mode = mode
+        m = ctx.m
+        self.region = {p: maybe & ctx.turn_is(p) for p in (0, 1)}
+        self.groups = {p: [(g, guards[(g.index, p)]) for g in reversed(ctx.groups)
+                           if (g.index, p) in guards] for p in (0, 1)}
+        self.neg, self.pos = m.const(-INF), m.const(INF)
+        connectors, others = split_connectors(
+            batches_by_shape(self.groups[maxer], lambda it: it[0]))
+        flat = [self.groups[maxer]]
+        chain = interleave(others, connectors)
+        if mode == "chained":
+            n_min = len(self.groups[1 - maxer])
+            cost = sum(len(b) + n_min for b in chain) / max(1, len(flat[0]) + n_min)
+            if cost > MAX_CHAIN_COST:
+                log.info("value iteration: a chained sweep would cost %.0f Jacobi steps (%d "
+                         "batches); Gauss-Seidel by player instead", cost, len(chain))
+                self.mode = mode = "gauss-seidel"
+        # [[]]: a maximiser without choices still gets the minimiser's updates
+        self.batches = (chain if mode == "chained" else flat) or [[]]
+
+    def _q(self, g, u):
+        q = g.expect(u)
+        return q + g.cost if self.reward and g.cost else q
+
+    def _max(self, v, batch):
+        m = self.ctx.m
+        u = self.ctx.step.back(v)
+        acc = v
+        for g, a in batch:
+            acc = acc.max(m.ite(a, self._q(g, u), self.neg))
+        return m.ite(self.region[self.maxer], acc, v)
+
+    def _min(self, v):
+        m = self.ctx.m
+        u = self.ctx.step.back(v)
+        acc = None
+        for g, a in self.groups[1 - self.maxer]:
+            t = m.ite(a, self._q(g, u), self.pos)
+            acc = t if acc is None else acc.min(t)
+        if acc is None:
+            return v
+        return m.ite(self.region[1 - self.maxer], acc, v)
+
+    def __call__(self, v):
+        """One sweep (see the class docstring)."""
+        if self.mode == "jacobi":
+            return self.ctx.m.ite(self.maybe,
+                                  bellman(self.ctx, v, self.guards, self.maxer, self.reward), v)
+        for batch in self.batches:
+            v = self._min(self._max(v, batch))
+        return v
+
+
+SWEEPS = ("chained", "gauss-seidel", "jacobi")
+#: a chained sweep costing more Jacobi steps than this (group evaluations, the
+#: minimiser's counted after every batch) falls back to Gauss-Seidel by player:
+#: pick-and-place 5 x 8 costs 6.6 (12 batches), 10 x 20 12.2; tic-tac-toe 280 (533
+#: batches: a batch per cell), where chained iteration took 66 s instead of 0.9 s
+MAX_CHAIN_COST = 16
+
+
 def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, eps: float,
-                    max_iterations: int, log_every: int = 50):
-    """Iterate ``v := B(v)`` on ``maybe`` until successive iterates differ by < eps."""
-    m = ctx.m
+                    max_iterations: int, log_every: int = 50, sweeps: "str | Sweeps" = "chained"):
+    """Iterate ``v := sweep(v)`` on ``maybe`` until successive iterates differ by < eps
+    (:class:`Sweeps`, or a mode name; ``v`` must be a sub-fixpoint, as every caller's
+    start is)."""
+    sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, maybe, guards, maxer,
+                                                             reward, sweeps)
     it = 0
+    t0 = time.perf_counter()
     while it < max_iterations:
         it += 1
         ctx.check_time("iterate", {"lower": ctx.value_at_initial(v), "iterations": it})
-        new = m.ite(maybe, bellman(ctx, v, guards, maxer, reward), v)
+        new = sweep(v)
         if it % log_every == 0:
-            log.info("iteration %d: value ADD %d nodes", it, new.node_count())
+            log.info("iteration %d: value ADD %d nodes, %.3f s", it, new.node_count(),
+                     time.perf_counter() - t0)
         if new.equal_sup_norm(v, eps):
             return new, it, True
         v = new
