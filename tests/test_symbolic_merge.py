@@ -27,7 +27,9 @@ from symsg.symbolic import engine, qualitative, reach  # noqa: E402
 from symsg.symbolic.transitions import build_groups  # noqa: E402
 
 
-def _summary(game, merge: bool) -> dict:
+def _summary(game, merge: bool, sound: bool = False) -> dict:
+    """``sound``: certified values, where plain iteration's stopping point depends on the
+    sweep schedule, which merging changes (batches are formed from the groups)."""
     ctx, _ = engine.build(game, merge=merge)
     n = len(ctx.enc.state_bits) + len(ctx.enc.qbits)
     target = ctx.reach & ctx.accepting
@@ -39,9 +41,7 @@ def _summary(game, merge: bool) -> dict:
         out[f"as{p}"] = y.count_minterms(n)
         out[f"attr{p}_has_initial"] = (a & ctx.initial) != ctx.enc.zero
     for obj in ("pmax", "pmin", "rmin"):
-        # sound bounds: plain iteration's stopping point depends on the sweep schedule,
-        # which merging changes (batches are formed from the groups)
-        res = engine.solve(game, obj, merge=merge, sound=True)
+        res = engine.solve(game, obj, merge=merge, sound=sound)
         out[obj] = res.value
         out[obj + "_strategy"] = res.stats["strategy_value"]
     return out
@@ -68,7 +68,8 @@ def test_merging_changes_nothing_on_random_games(game):
 @pytest.mark.parametrize("scenario", ["1to1", "prob", "lost"])
 def test_merging_changes_nothing_on_pickplace(scenario):
     game = pickplace_game(3, 6, scenario)
-    merged, plain = _summary(game, True), _summary(game, False)
+    sound = scenario == "lost"
+    merged, plain = _summary(game, True, sound), _summary(game, False, sound)
     # place o at l (3 objects x 3 locations, both players) becomes one group per object/player
     assert merged["groups"] < plain["groups"]
     _same(merged, plain)

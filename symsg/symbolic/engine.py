@@ -23,6 +23,7 @@ import logging
 import math
 import os
 import time
+from dataclasses import dataclass, field
 
 from symsg.dd import Manager
 from symsg.errors import MemoryLimit, ModelError, ResourceLimit
@@ -107,19 +108,39 @@ def model_stats(game: ir.Game, *, timeout: float | None = None, max_memory: int 
     return out
 
 
-def _as_value(ctx: Context, s) -> object:
-    return s * 1.0
+@dataclass
+class Stage:
+    """What the qualitative stage decided, and what is left to iterate (:func:`stage`)."""
+
+    objective: str
+    maxer: int
+    reacher: int
+    reward: bool
+    target: object
+    attr: object
+    fin: object | None
+    decided: float | None            # value at the initial state when decided, else None
+    maybe: object | None = None      # 0/1 ADD of the undecided product states
+    guards: dict | None = None       # guards for the iteration (reacher masked for costs)
+    v0: object | None = None         # initial iterate (ADD)
+    cap: float | None = None
+    region: object | None = None     # where the iterated values are meaningful
+    v_decided: object | None = None  # values of the decided part (for symbolic strategies)
+    region_decided: object | None = None
+    progress: object | None = None   # Prob1's almost-sure strategy on region_decided (probabilities)
+    sweeps: dict = field(default_factory=dict)   # chained sweeps of Prob0 / Prob1
 
 
-def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool,
-            max_iterations: int, times: dict, stages: dict) -> dict:
-    """Qualitative stage then iteration under ``guards``; values as ADDs on the product."""
+def stage(ctx: Context, guards, objective: str, times: dict, stages: dict) -> Stage:
+    """Prob0, then Prob1, for the objective's reacher under ``guards``; what remains.
+
+    Shared by the symbolic engine (:func:`analyse`) and the hybrid/auto
+    pipeline. Phase times are added to ``times``, final DD sizes to ``stages``.
+    """
     m, enc = ctx.m, ctx.enc
     maxer, reacher, reward = ROLES[objective]
     target = ctx.reach & ctx.accepting
     s0 = ctx.initial
-    out = {"maxer": maxer, "reacher": reacher, "reward": reward, "target": target,
-           "iterations": 0, "certified": True}
 
     def timed(phase, fn, *args, **kw):
         t0 = time.perf_counter()
@@ -129,63 +150,93 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
 
     attr, sweeps0 = timed("prob0", qualitative.attractor, ctx, guards, reacher, target)
     stages["prob0"] = attr.node_count()
-    out["sweeps"] = {"prob0": sweeps0}
     half = m.const(0.5)
+    st = Stage(objective, maxer, reacher, reward, target, attr, None, None,
+               sweeps={"prob0": sweeps0})
     if not reward and (s0 & attr) == enc.zero:
-        out.update(value=0.0, v=m.ite(target, 1.0, m.ite(attr, half, 0.0)), region=enc.zero)
-        out["lower"] = out["upper"] = 0.0
-        return out
+        st.decided = 0.0
+        st.v_decided = m.ite(target, 1.0, m.ite(attr, half, 0.0))
+        st.region_decided = enc.zero
+        return st
     fin, sweeps1, progress = timed("prob1", qualitative.almost_sure_strategy, ctx, guards,
                                    reacher, target, start=attr)
     stages["prob1"] = fin.node_count()
-    out["sweeps"]["prob1"] = sweeps1
+    st.sweeps["prob1"] = sweeps1
+    st.fin = fin
     in_fin = (s0 & fin) != enc.zero
     if not reward:
+        st.v_decided = m.ite(fin, 1.0, m.ite(attr, half, 0.0))
+        st.region_decided = fin
+        st.progress = progress
         if in_fin:
             # the almost-sure attractor strategy of Prob1 is the progress strategy
-            out.update(value=1.0, lower=1.0, upper=1.0, region=fin, progress=progress,
-                       v=m.ite(fin, 1.0, m.ite(attr, half, 0.0)))
-            return out
-        maybe = attr & ~fin
-        v0 = m.ite(fin, 1.0, 0.0)
-        its, cap = guards, 1.0
-        region = attr
-    else:
-        if not in_fin:
-            inf = m.const(math.inf)
-            out.update(value=math.inf, lower=math.inf, upper=math.inf, region=enc.zero,
-                       v=m.ite(fin, 0.0, inf))
-            return out
-        maybe = fin & ~target
-        v0 = enc.zero * 1.0
-        stay = ctx.step.back(fin)
-        its = dict(guards)
-        for g in ctx.groups:
-            key = (g.index, reacher)
-            if key in its:
-                sel = its[key] & g.all(stay)
-                if sel == enc.zero:
-                    del its[key]
-                else:
-                    its[key] = sel
-        cap = None
-        region = fin
+            st.decided = 1.0
+            return st
+        st.maybe = attr & ~fin
+        st.v0 = m.ite(fin, 1.0, 0.0)
+        st.guards, st.cap, st.region = guards, 1.0, attr
+        return st
+    st.v_decided = m.ite(fin, 0.0, m.const(math.inf))
+    st.region_decided = enc.zero
+    if not in_fin:
+        st.decided = math.inf
+        return st
+    st.maybe = fin & ~target
+    st.v0 = enc.zero * 1.0
+    stay = ctx.step.back(fin)
+    its = dict(guards)
+    for g in ctx.groups:
+        key = (g.index, reacher)
+        if key in its:
+            sel = its[key] & g.all(stay)
+            if sel == enc.zero:
+                del its[key]
+            else:
+                its[key] = sel
+    st.guards, st.cap, st.region = its, None, fin
+    return st
+
+
+def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool,
+            max_iterations: int, times: dict, stages: dict, sweeps: str = "chained") -> dict:
+    """Qualitative stage then iteration under ``guards``; values as ADDs on the product.
+
+    ``sweeps`` is the value iteration's schedule (``iteration.Sweeps``). Strategy
+    checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
+    that comes once per chained sweep (the robot waiting while the human dithers)
+    made chained sweeps no faster per sweep than Gauss-Seidel ones at 4x the cost
+    (pickplace-lost 3 x 7 from PDDL: chained 259 sweeps 27 s, Gauss-Seidel 274
+    sweeps 6.6 s, Jacobi 546 steps 7.2 s), and on pickplace prob 3 x 6, Rmin,
+    Gauss-Seidel took 11.3 s where Jacobi took 6.2 s."""
+    m = ctx.m
+    st = stage(ctx, guards, objective, times, stages)
+    out = {"maxer": st.maxer, "reacher": st.reacher, "reward": st.reward, "target": st.target,
+           "iterations": 0, "certified": True, "sweeps": st.sweeps}
+    if st.decided is not None:
+        out.update(value=st.decided, lower=st.decided, upper=st.decided, v=st.v_decided,
+                   region=st.region_decided)
+        if st.progress is not None and st.decided == 1.0:
+            out["progress"] = st.progress
+        return out
     t0 = time.perf_counter()
     if sound:
-        lower, upper, it, cert = iteration.sound_iteration(ctx, maybe, v0, its, maxer, reward,
-                                                           epsilon, max_iterations, cap)
+        lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, st.v0, st.guards,
+                                                           st.maxer, st.reward, epsilon,
+                                                           max_iterations, st.cap,
+                                                           sweeps=sweeps)
     else:
-        lower, it, _ = iteration.value_iteration(ctx, maybe, v0, its, maxer, reward, epsilon,
-                                                 max_iterations)
+        lower, it, _ = iteration.value_iteration(ctx, st.maybe, st.v0, st.guards, st.maxer,
+                                                 st.reward, epsilon, max_iterations,
+                                                 sweeps=sweeps)
         upper, cert = lower, False
     times["iterate"] = times.get("iterate", 0.0) + time.perf_counter() - t0
-    if reward:
+    if st.reward:
         inf = m.const(math.inf)
-        lower, upper = m.ite(fin, lower, inf), m.ite(fin, upper, inf)
+        lower, upper = m.ite(st.fin, lower, inf), m.ite(st.fin, upper, inf)
     stages["value"] = lower.node_count()
     lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
     out.update(v=lower, value=lo if not sound else 0.5 * (lo + up), lower=lo, upper=up,
-               iterations=it, certified=cert, region=region, guards=its)
+               iterations=it, certified=cert, region=st.region, guards=st.guards)
     if not sound:
         out["upper"] = lo
     return out
@@ -224,7 +275,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             t0 = time.perf_counter()
             fixed = strategy.restricted_guards(ctx, ctx.guards, ir.ROBOT, choice[ir.ROBOT])
             chk = analyse(ctx, fixed, objective, epsilon=epsilon / 10, sound=False,
-                          max_iterations=max_iterations, times={}, stages={})
+                          max_iterations=max_iterations, times={}, stages={},
+                          sweeps="jacobi")
             stats["strategy_value"] = chk["value"]
             times["check"] = time.perf_counter() - t0
     except ResourceLimit as exc:

@@ -48,7 +48,8 @@ from symsg.model import ir
 from symsg.model.solution import Result, check_objective
 
 from . import engine as sym_engine
-from . import iteration, qualitative, reach, strategy
+from .engine import Stage
+from . import iteration, reach, strategy
 from .context import Context
 
 log = logging.getLogger(__name__)
@@ -57,30 +58,6 @@ DEADLOCK = "<deadlock>"
 CHUNK = 1 << 16                 # maybe states expanded per numpy batch
 BYTES_PER_TRANSITION = 64       # local CSR + iteration temporaries, per transition (measured ~2x)
 BYTES_PER_STATE = 200           # codes, vectors, index arrays, per maybe state
-
-
-# ---------------------------------------------------------------- qualitative stage
-
-@dataclass
-class Stage:
-    """What the symbolic qualitative stage found (mirrors ``engine.analyse``)."""
-
-    objective: str
-    maxer: int
-    reacher: int
-    reward: bool
-    target: object
-    attr: object
-    fin: object | None
-    decided: float | None            # value at the initial state when decided, else None
-    maybe: object | None = None      # 0/1 ADD of the undecided product states
-    guards: dict | None = None       # guards for the iteration (reacher masked for costs)
-    v0: object | None = None         # initial iterate (ADD)
-    cap: float | None = None
-    region: object | None = None     # where the iterated values are meaningful
-    v_decided: object | None = None  # values of the decided part (for symbolic strategies)
-    region_decided: object | None = None
-    progress: object | None = None   # Prob1's almost-sure strategy on region_decided (probabilities)
 
 
 def available_memory() -> int:
@@ -119,57 +96,11 @@ class Pipeline:
         return r
 
     def qualitative(self) -> Stage:
-        """Prob0 then Prob1 for the objective's reacher, as the symbolic engine does."""
-        ctx, m, enc = self.ctx, self.ctx.m, self.ctx.enc
-        maxer, reacher, reward = sym_engine.ROLES[self.objective]
-        target = ctx.reach & ctx.accepting
-        s0 = ctx.initial
-        attr, _ = self._timed("prob0", qualitative.attractor, ctx, ctx.guards, reacher, target)
-        self.stages["prob0"] = attr.node_count()
-        half = m.const(0.5)
-        st = Stage(self.objective, maxer, reacher, reward, target, attr, None, None)
-        if not reward and (s0 & attr) == enc.zero:
-            st.decided = 0.0
-            st.v_decided = m.ite(target, 1.0, m.ite(attr, half, 0.0))
-            st.region_decided = enc.zero
-            return st
-        fin, _, progress = self._timed("prob1", qualitative.almost_sure_strategy, ctx,
-                                       ctx.guards, reacher, target, start=attr)
-        self.stages["prob1"] = fin.node_count()
-        st.fin = fin
-        in_fin = (s0 & fin) != enc.zero
-        if not reward:
-            st.v_decided = m.ite(fin, 1.0, m.ite(attr, half, 0.0))
-            st.region_decided = fin
-            st.progress = progress
-            if in_fin:
-                st.decided = 1.0
-                return st
-            st.maybe = attr & ~fin
-            st.v0 = m.ite(fin, 1.0, 0.0)
-            st.guards, st.cap, st.region = ctx.guards, 1.0, attr
-            return st
-        st.v_decided = m.ite(fin, 0.0, m.const(math.inf))
-        st.region_decided = enc.zero
-        if not in_fin:
-            st.decided = math.inf
-            return st
-        if (s0 & target) != enc.zero:       # accepting at once: nothing to pay
-            st.decided = 0.0
-            return st
-        st.maybe = fin & ~target
-        st.v0 = enc.zero * 1.0
-        stay = ctx.step.back(fin)
-        its = dict(ctx.guards)
-        for g in ctx.groups:
-            key = (g.index, reacher)
-            if key in its:
-                sel = its[key] & g.all(stay)
-                if sel == enc.zero:
-                    del its[key]
-                else:
-                    its[key] = sel
-        st.guards, st.cap, st.region = its, None, fin
+        """Prob0 then Prob1 for the objective's reacher: the symbolic engine's stage."""
+        st = sym_engine.stage(self.ctx, self.ctx.guards, self.objective, self.times,
+                              self.stages)
+        if st.reward and st.decided is None and (self.ctx.initial & st.target) != self.ctx.enc.zero:
+            st.decided = 0.0        # accepting at once: nothing to pay, nothing to enumerate
         return st
 
     def maybe_count(self, st: Stage) -> int:
@@ -195,7 +126,8 @@ class Pipeline:
         t0 = time.perf_counter()
         fixed = strategy.restricted_guards(self.ctx, self.ctx.guards, ir.ROBOT, choice[ir.ROBOT])
         chk = sym_engine.analyse(self.ctx, fixed, self.objective, epsilon=epsilon / 10,
-                                 sound=False, max_iterations=max_iterations, times={}, stages={})
+                                 sound=False, max_iterations=max_iterations, times={}, stages={},
+                                 sweeps="jacobi")
         self.stats["strategy_value"] = chk["value"]
         self.times["check"] = self.times.get("check", 0.0) + time.perf_counter() - t0
 

@@ -92,7 +92,10 @@ class Sweeps:
     stable regrew it (8e3 -> 2.9e4 nodes: 30 s), so the sweeps stay chained.
     Past the peak a chained sweep does 12 minimiser updates for ~5 Jacobi
     steps of progress on the slow part (the human's 5% chance of quitting
-    per move): that tail is what is left.
+    per move): that tail is what is left. Not a win everywhere: pickplace-lost
+    3 x 25 took 95 s against 76 s by Jacobi steps (a chained sweep there costs
+    ~5.5 Jacobi steps and the peak is short), pickplace prob 3 x 6 Rmin 13.4 s
+    against 7.0 s; strategy checks use Jacobi steps (``engine.analyse``).
     """
 
     def __init__(self, ctx: Context, maybe, guards, maxer: int, reward: bool,
@@ -188,15 +191,16 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
 
 
 def sound_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, eps: float,
-                    max_iterations: int, cap: float | None):
+                    max_iterations: int, cap: float | None, sweeps: str = "chained"):
     """Optimistic value iteration: returns (lower, upper, iterations, certified)."""
     m = ctx.m
     total = 0
     eps_l = eps / 10
     lower = v
+    sweep = Sweeps(ctx, maybe, guards, maxer, reward, sweeps)
     for attempt in range(12):
         lower, it, _ = value_iteration(ctx, maybe, lower, guards, maxer, reward, eps_l,
-                                       max_iterations - total)
+                                       max_iterations - total, sweeps=sweep)
         total += it
         delta = eps / 2
         guess = lower + delta if not reward else lower + (lower + 1.0) * delta
