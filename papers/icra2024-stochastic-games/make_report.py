@@ -323,7 +323,9 @@ def scaling_lost_table() -> str:
         ok = [x for x in (e, s) if x and x.get("status") == "ok"]
         agree = "–"
         if len(ok) == 2:
-            agree = "yes" if abs(float(e["value"]) - float(s["value"])) <= 1e-6 else "**NO**"
+            # plain iteration stops at a point that depends on the scheme (Jacobi for the
+            # explicit engine, chained sweeps for the symbolic one): report the gap
+            agree = f"{abs(float(e['value']) - float(s['value'])):.1e}"
         ratio = "–"
         if len(ok) == 2 and float(s["time_total_s"]) > 0:
             ratio = f"{float(e['time_total_s']) / float(s['time_total_s']):.2f}"
@@ -334,8 +336,9 @@ def scaling_lost_table() -> str:
                     secs(s.get("time_iterate_s")) if s else "–",
                     num(json.loads(s.get("dd_nodes") or "{}").get("value")) if s else "–",
                     ratio])
-    return table(["instance", "states", "Pmax", "engines agree", "explicit", "symbolic",
-                  "symbolic iterate (s)", "value ADD nodes", "explicit / symbolic time"], out)
+    return table(["instance", "states", "Pmax", "plain values differ by", "explicit",
+                  "symbolic", "symbolic iterate (s)", "value ADD nodes",
+                  "explicit / symbolic time"], out)
 
 
 def hybrid_table() -> str:

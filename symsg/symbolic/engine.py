@@ -198,10 +198,13 @@ def stage(ctx: Context, guards, objective: str, times: dict, stages: dict) -> St
 
 
 def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool,
-            max_iterations: int, times: dict, stages: dict, sweeps: str = "chained") -> dict:
+            max_iterations: int, times: dict, stages: dict, sweeps: str | None = None) -> dict:
     """Qualitative stage then iteration under ``guards``; values as ADDs on the product.
 
-    ``sweeps`` is the value iteration's schedule (``iteration.Sweeps``). Strategy
+    ``sweeps`` is the value iteration's schedule (``iteration.Sweeps``): by default
+    chained for plain iteration and Jacobi steps for sound iteration, whose upper
+    iterates are Jacobi steps anyway (pickplace-lost 3 x 7 from PDDL, ``--sound``:
+    iteration 17.9 s with a chained lower iterate, 17.5 s with Jacobi steps). Strategy
     checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
     that comes once per chained sweep (the robot waiting while the human dithers)
     made chained sweeps no faster per sweep than Gauss-Seidel ones at 4x the cost
@@ -219,6 +222,8 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
             out["progress"] = st.progress
         return out
     t0 = time.perf_counter()
+    if sweeps is None:
+        sweeps = "jacobi" if sound else "chained"
     if sound:
         lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, st.v0, st.guards,
                                                            st.maxer, st.reward, epsilon,

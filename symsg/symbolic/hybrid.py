@@ -187,7 +187,7 @@ class Pipeline:
         if sound:
             lower, upper, it, cert = iteration.sound_iteration(
                 ctx, st.maybe, v, st.guards, st.maxer, st.reward, epsilon,
-                max_iterations - done, st.cap)
+                max_iterations - done, st.cap, sweeps="jacobi")
         else:
             lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer,
                                                      st.reward, epsilon, max_iterations - done)

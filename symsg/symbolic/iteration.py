@@ -14,14 +14,15 @@ epsilon everywhere: no error bound (``certified=False``).
 
 Sound iteration (:func:`sound_iteration`) follows optimistic value iteration
 (Hartmanns and Kaminski, "Optimistic Value Iteration", CAV 2020): iterate from
-below (by sweeps), guess an upper bound ``u = l + delta``, and accept it only once
-``B(u) <= u`` holds everywhere on the maybe states; then ``u`` bounds the least
-fixpoint (the value) from above by Knaster-Tarski, and so do all further
-``B^k(u)`` (Jacobi steps: the check needs ``B`` itself), which descend while
-``l`` ascends until ``u - l <= epsilon`` at the initial state. This needs no end-component analysis: an inductive upper
-bound is sound in stochastic games as in MDPs, whereas the greatest fixpoint
-reached from the trivial bound is not (the end-component problem that
-KKKW CAV 2018 deflate away).
+below (by sweeps; the engines pass Jacobi steps, ``engine.analyse``), guess an
+upper bound ``u = l + delta``, and accept it only once ``B(u) <= u`` holds
+everywhere on the maybe states; then ``u`` bounds the least fixpoint (the
+value) from above by Knaster-Tarski, and so do all further ``B^k(u)`` (Jacobi
+steps: the check needs ``B`` itself), which descend while ``l`` ascends until
+``u - l <= epsilon`` at the initial state. This needs no end-component
+analysis: an inductive upper bound is sound in stochastic games as in MDPs,
+whereas the greatest fixpoint reached from the trivial bound is not (the
+end-component problem that KKKW CAV 2018 deflate away).
 """
 
 from __future__ import annotations
