@@ -299,12 +299,17 @@ def scaling_table() -> str:
 SCALING_PHASES = ("reach", "prob0", "prob1", "iterate", "strategy")
 
 
-def _nodes(r: dict) -> str:
+def _dd(r: dict) -> dict | None:
+    """The row's DD node counts per stage ({} when absent, None when unreadable)."""
     try:
-        d = json.loads(r.get("dd_nodes") or "{}")
+        return json.loads(r.get("dd_nodes") or "{}")
     except ValueError:
-        return "–"
-    return " / ".join(num(d.get(k)) for k in ("reach", "prob0", "prob1"))
+        return None
+
+
+def _nodes(r: dict) -> str:
+    d = _dd(r)
+    return "–" if d is None else " / ".join(num(d.get(k)) for k in ("reach", "prob0", "prob1"))
 
 
 def scaling_lost_table() -> str:
@@ -334,7 +339,7 @@ def scaling_lost_table() -> str:
                     *[f"{x.get('status')}, {secs(x.get('time_total_s'))} s, "
                       f"{num(x.get('peak_rss_mb'), 0)} MB" if x else "not run" for x in (e, s)],
                     secs(s.get("time_iterate_s")) if s else "–",
-                    num(json.loads(s.get("dd_nodes") or "{}").get("value")) if s else "–",
+                    num((_dd(s) or {}).get("value")) if s else "–",
                     ratio])
     return table(["instance", "states", "Pmax", "plain values differ by", "explicit",
                   "symbolic", "symbolic iterate (s)", "value ADD nodes",

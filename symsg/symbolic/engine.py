@@ -218,7 +218,7 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     if st.decided is not None:
         out.update(value=st.decided, lower=st.decided, upper=st.decided, v=st.v_decided,
                    region=st.region_decided)
-        if st.progress is not None and st.decided == 1.0:
+        if st.progress is not None:        # decided 1: Prob1's strategy is the progress one
             out["progress"] = st.progress
         return out
     t0 = time.perf_counter()

@@ -99,7 +99,8 @@ class Pipeline:
         """Prob0 then Prob1 for the objective's reacher: the symbolic engine's stage."""
         st = sym_engine.stage(self.ctx, self.ctx.guards, self.objective, self.times,
                               self.stages)
-        if st.reward and st.decided is None and (self.ctx.initial & st.target) != self.ctx.enc.zero:
+        accepting_now = (self.ctx.initial & st.target) != self.ctx.enc.zero
+        if st.reward and st.decided is None and accepting_now:
             st.decided = 0.0        # accepting at once: nothing to pay, nothing to enumerate
         return st
 

@@ -39,6 +39,18 @@ log = logging.getLogger(__name__)
 INF = math.inf
 
 
+def _q(g, u, reward: bool):
+    """Q-value of one choice of group ``g`` given ``u = step.back(v)``: expectation (+ cost)."""
+    q = g.expect(u)
+    return q + g.cost if reward and g.cost else q
+
+
+def _fold(m, acc, guard, q, maximise: bool):
+    """``acc`` max= (min=) ``q`` where ``guard`` holds; -inf (+inf) elsewhere: the mask."""
+    t = m.ite(guard, q, m.const(-INF if maximise else INF))
+    return t if acc is None else (acc.max(t) if maximise else acc.min(t))
+
+
 def bellman(ctx: Context, v, guards, maxer: int, reward: bool):
     """One step: max over the maximiser's allowed choices, min over the other's."""
     m = ctx.m
@@ -48,15 +60,11 @@ def bellman(ctx: Context, v, guards, maxer: int, reward: bool):
         amax, amin = guards.get((g.index, maxer)), guards.get((g.index, 1 - maxer))
         if amax is None and amin is None:
             continue
-        q = g.expect(u)
-        if reward and g.cost:
-            q = q + g.cost
+        q = _q(g, u, reward)
         if amax is not None:
-            t = m.ite(amax, q, m.const(-INF))
-            mx = t if mx is None else mx.max(t)
+            mx = _fold(m, mx, amax, q, True)
         if amin is not None:
-            t = m.ite(amin, q, m.const(INF))
-            mn = t if mn is None else mn.min(t)
+            mn = _fold(m, mn, amin, q, False)
     mx = m.const(-INF) if mx is None else mx
     mn = m.const(INF) if mn is None else mn
     return m.ite(ctx.turn_is(maxer), mx, mn)
@@ -109,11 +117,9 @@ class Sweeps:
         self.reward = reward
         self.maxer = maxer
         self.mode = mode
-        m = ctx.m
         self.region = {p: maybe & ctx.turn_is(p) for p in (0, 1)}
         self.groups = {p: [(g, guards[(g.index, p)]) for g in reversed(ctx.groups)
                            if (g.index, p) in guards] for p in (0, 1)}
-        self.neg, self.pos = m.const(-INF), m.const(INF)
         connectors, others = split_connectors(
             batches_by_shape(self.groups[maxer], lambda it: it[0]))
         flat = [self.groups[maxer]]
@@ -128,16 +134,12 @@ class Sweeps:
         # [[]]: a maximiser without choices still gets the minimiser's updates
         self.batches = (chain if mode == "chained" else flat) or [[]]
 
-    def _q(self, g, u):
-        q = g.expect(u)
-        return q + g.cost if self.reward and g.cost else q
-
     def _max(self, v, batch):
         m = self.ctx.m
         u = self.ctx.step.back(v)
         acc = v
         for g, a in batch:
-            acc = acc.max(m.ite(a, self._q(g, u), self.neg))
+            acc = _fold(m, acc, a, _q(g, u, self.reward), True)
         return m.ite(self.region[self.maxer], acc, v)
 
     def _min(self, v):
@@ -145,8 +147,7 @@ class Sweeps:
         u = self.ctx.step.back(v)
         acc = None
         for g, a in self.groups[1 - self.maxer]:
-            t = m.ite(a, self._q(g, u), self.pos)
-            acc = t if acc is None else acc.min(t)
+            acc = _fold(m, acc, a, _q(g, u, self.reward), False)
         if acc is None:
             return v
         return m.ite(self.region[1 - self.maxer], acc, v)
