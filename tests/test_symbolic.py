@@ -16,6 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symsg.model import ir
+from symsg.explicit import solve as explicit_solve
 from symsg.symbolic import ORDERS, model_stats, solve
 
 # ---------------------------------------------------------------- brute force
@@ -138,7 +139,11 @@ def values(game, prod, objective, fixed=None, iters=20000):
         v = {ps: 1.0 if ps in fin else 0.0 for ps in prod}
         maybe = [ps for ps in prod if ps in attr and ps not in fin]
     else:
-        v = {ps: 0.0 if ps in fin else math.inf for ps in prod}
+        # from above (BIG >= every finite value here): a play that never accepts costs
+        # +inf, so a zero-cost cycle is not free and the least fixpoint, which iteration
+        # from 0 approaches, can be below the value; min(v, B(v)) from above converges
+        # to it (it stays between the value and the cost of an optimal proper strategy)
+        v = {ps: (0.0 if ps in target else BIG) if ps in fin else math.inf for ps in prod}
         maybe = [ps for ps in fin if ps not in target]
     for _ in range(iters):
         diff = 0.0
@@ -149,17 +154,24 @@ def values(game, prod, objective, fixed=None, iters=20000):
                     continue
                 qs.append((cost if reward else 0.0) + sum(p * v[t] for t, p in d.items()))
             new = max(qs) if owner(game, ps) == maxer else min(qs)
-            diff = max(diff, abs(new - v[ps]))
+            if reward:
+                new = min(new, v[ps])
+            diff = max(diff, abs(new - v[ps]) / max(1.0, abs(new)))
             v[ps] = new
         if diff < 1e-13:
             break
+    if reward:
+        assert all(v[ps] < BIG / 10 for ps in maybe), "reference: BIG too small"
     return v
+
+
+BIG = 1e6
 
 
 # ---------------------------------------------------------------- random games
 
 @st.composite
-def games(draw):
+def games(draw, costs=st.integers(0, 3)):
     nvars = draw(st.integers(1, 3))
     sizes = [draw(st.integers(1, 5)) for _ in range(nvars)]
     variables = [ir.Variable("turn", ("robot", "human"), "turn")]
@@ -191,7 +203,7 @@ def games(draw):
                 assigns.append(ir.Assign(var, draw(st.integers(0, variables[var].size - 1)), c))
             outs.append(ir.Outcome(w / sum(weights), tuple(assigns)))
         actions.append(ir.Action(f"a{k}", player, guard, tuple(outs),
-                                 cost=float(draw(st.integers(0, 3))), schema="s"))
+                                 cost=float(draw(costs)), schema="s"))
     nq = draw(st.integers(2, 3))
     trans = []
     for q in range(nq - 1):
@@ -234,14 +246,58 @@ def test_values_and_strategy_equal_brute_force(game, objective, order):
     # the robot's strategy attains the value against the best human reply
     fixed = {ps: _action_index(game, res, ps) for ps in prod if owner(game, ps) == 0}
     got = values(game, prod, objective, fixed=fixed)[p0]
-    if objective == "rmin" and math.isinf(got) and not math.isinf(expected):
-        # known gap (engines and this reference alike): with a zero-cost cycle of the
-        # robot the least fixpoint undercuts every strategy that reaches the target
-        # almost surely (SEMANTICS.md 4 makes the others infinite), and the robot's
-        # strategy takes the cycle. Needs zero-cost end components handled.
-        return
     assert close(got, expected, 1e-6), (got, expected)
     assert close(res.stats["strategy_value"], expected, 1e-6)
+
+
+@settings(**SETTINGS)
+@given(games(costs=st.sampled_from([0, 0, 0, 1, 2])), st.sampled_from(["rmin", "rmax"]),
+       st.booleans())
+def test_zero_cost_cycles_equal_brute_force_and_explicit(game, objective, sound):
+    """Mostly free actions, so zero-cost end components are common: a play that never
+    accepts costs +inf (SEMANTICS.md 4), so idling in a free cycle is not free. The
+    value (iterated down from a proper strategy), the sound bounds and the strategy's
+    value agree with the reference, which iterates from above, and with explicit."""
+    _, prod, p0 = brute(game)
+    expected = values(game, prod, objective)[p0]
+    res = solve(game, objective, epsilon=1e-6 if sound else 1e-9, sound=sound)
+    ref = explicit_solve(game, objective, epsilon=1e-9)
+    assert close(ref.value, expected, 1e-5 * max(1.0, abs(expected))), (ref.value, expected)
+    if math.isinf(expected):
+        assert math.isinf(res.value)
+        return
+    scale = max(1.0, abs(expected))
+    if sound:
+        assert res.lower - 1e-9 * scale <= expected <= res.upper + 1e-9 * scale
+        if res.certified:
+            assert res.upper - res.lower <= 1e-6 * scale + 1e-12
+    else:
+        assert close(res.value, expected, 1e-6 * scale), (res.value, expected)
+    assert close(res.stats["strategy_value"], expected, 1e-5 * scale), \
+        (res.stats["strategy_value"], expected)
+
+
+def test_free_self_loop_is_not_free():
+    """The robot may idle for free or pay 1 to accept: the least fixpoint says 0 (idle),
+    but idling forever never accepts (+inf), so the value is 1 and the strategy pays."""
+    variables = (ir.Variable("turn", ("robot", "human"), "turn"),
+                 ir.Variable("done", ("no", "yes"), "group"))
+    acts = (ir.Action("idle", 0, ir.Eq(0, 0), (ir.Outcome(1.0, (ir.Assign(0, 1),)),),
+                      cost=0.0, schema="idle"),
+            ir.Action("go", 0, ir.Eq(0, 0),
+                      (ir.Outcome(1.0, (ir.Assign(0, 1), ir.Assign(1, 1))),),
+                      cost=1.0, schema="go"),
+            ir.Action("wait", 1, ir.Eq(0, 1), (ir.Outcome(1.0, (ir.Assign(0, 0),)),),
+                      cost=0.0, schema="wait"))
+    aut = ir.Automaton(2, 0, frozenset({1}), ((0, 1, ir.Eq(1, 1)), (0, 0, ir.Not(ir.Eq(1, 1))),
+                                              (1, 1, ir.TRUE)))
+    game = ir.Game(variables, (0, 0), 0, acts, aut)
+    for sound in (False, True):
+        res = solve(game, "rmin", sound=sound)
+        assert close(res.value, 1.0) and close(res.stats["strategy_value"], 1.0)
+        assert res.strategy.action((0, 0), 0) == "go"
+        assert res.certified == sound
+        assert res.stats["dd_nodes"]["zero_cost_ec"] > 1      # detected (not the constant 0)
 
 
 def _action_index(game, res, ps):

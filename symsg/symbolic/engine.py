@@ -14,7 +14,11 @@
   number being iterated (probability or cost).
 * Expected costs are iterated on the reacher's almost-sure region only, with
   the reacher's choices that leave it masked (the value is +inf elsewhere,
-  PRISM's convention).
+  PRISM's convention). A play that never accepts costs +inf, so where that
+  region has zero-cost end components (``qualitative.zero_cost_end_components``)
+  the least fixpoint is not the value and :func:`iterate_stage` iterates down
+  from the cost of the reacher's proper (almost-sure) strategy instead, as the
+  explicit engine does.
 """
 
 from __future__ import annotations
@@ -128,6 +132,8 @@ class Stage:
     v_decided: object | None = None  # values of the decided part (for symbolic strategies)
     region_decided: object | None = None
     progress: object | None = None   # Prob1's almost-sure strategy on region_decided (probabilities)
+    proper: object | None = None     # costs: the reacher's almost-sure strategy on fin (proper)
+    zero_ec: object | None = None    # costs: states of zero-cost end components in maybe
     sweeps: dict = field(default_factory=dict)   # chained sweeps of Prob0 / Prob1
 
 
@@ -194,6 +200,9 @@ def stage(ctx: Context, guards, objective: str, times: dict, stages: dict) -> St
             else:
                 its[key] = sel
     st.guards, st.cap, st.region = its, None, fin
+    st.proper = progress
+    st.zero_ec = timed("prob1", qualitative.zero_cost_end_components, ctx, its, st.maybe)
+    stages["zero_cost_ec"] = st.zero_ec.node_count()
     return st
 
 
@@ -211,7 +220,6 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     (pickplace-lost 3 x 7 from PDDL: chained 259 sweeps 27 s, Gauss-Seidel 274
     sweeps 6.6 s, Jacobi 546 steps 7.2 s), and on pickplace prob 3 x 6, Rmin,
     Gauss-Seidel took 11.3 s where Jacobi took 6.2 s."""
-    m = ctx.m
     st = stage(ctx, guards, objective, times, stages)
     out = {"maxer": st.maxer, "reacher": st.reacher, "reward": st.reward, "target": st.target,
            "iterations": 0, "certified": True, "sweeps": st.sweeps}
@@ -224,27 +232,52 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     t0 = time.perf_counter()
     if sweeps is None:
         sweeps = "jacobi" if sound else "chained"
-    if sound:
-        lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, st.v0, st.guards,
-                                                           st.maxer, st.reward, epsilon,
-                                                           max_iterations, st.cap,
-                                                           sweeps=sweeps)
-    else:
-        lower, it, _ = iteration.value_iteration(ctx, st.maybe, st.v0, st.guards, st.maxer,
-                                                 st.reward, epsilon, max_iterations,
-                                                 sweeps=sweeps)
-        upper, cert = lower, False
+    lower, upper, it, cert, v = iterate_stage(ctx, st, st.v0, epsilon=epsilon, sound=sound,
+                                              max_iterations=max_iterations, sweeps=sweeps)
     times["iterate"] = times.get("iterate", 0.0) + time.perf_counter() - t0
-    if st.reward:
-        inf = m.const(math.inf)
-        lower, upper = m.ite(st.fin, lower, inf), m.ite(st.fin, upper, inf)
     stages["value"] = lower.node_count()
     lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-    out.update(v=lower, value=lo if not sound else 0.5 * (lo + up), lower=lo, upper=up,
+    out.update(v=v, value=lo if not sound else 0.5 * (lo + up), lower=lo, upper=up,
                iterations=it, certified=cert, region=st.region, guards=st.guards)
     if not sound:
         out["upper"] = lo
     return out
+
+
+def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
+                  max_iterations: int, sweeps: str = "chained"):
+    """The numerical stage from the sub-fixpoint ``v``: ``(lower, upper, iterations,
+    certified, values the strategies are extracted from)``, +inf outside Prob1 for costs.
+
+    Expected costs with zero-cost end components in the undecided region
+    (``Stage.zero_ec``) iterate down from the reacher's proper strategy
+    (:func:`iteration.proper_cost_iteration`): from below, iteration would approach
+    the least fixpoint, which lets the reacher idle in such a cycle for free (SEMANTICS.md
+    4 makes a play that never accepts cost +inf). Strategies then follow the upper
+    iterate, the one that converges to the value.
+    """
+    m = ctx.m
+    if st.reward and st.zero_ec is not None and st.zero_ec != ctx.enc.zero:
+        log.info("zero-cost end components (%d states): iterating down from a proper strategy",
+                 round(st.zero_ec.count_minterms(len(ctx.enc.state_bits) + len(ctx.enc.qbits))))
+        lower, upper, it, cert = iteration.proper_cost_iteration(
+            ctx, st.maybe, v, st.guards, st.maxer, st.proper, epsilon, sound, max_iterations)
+        follow = upper
+    elif sound:
+        lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, v, st.guards,
+                                                           st.maxer, st.reward, epsilon,
+                                                           max_iterations, st.cap,
+                                                           sweeps=sweeps)
+        follow = lower
+    else:
+        lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer,
+                                                 st.reward, epsilon, max_iterations,
+                                                 sweeps=sweeps)
+        upper, cert, follow = lower, False, lower
+    if st.reward:
+        inf = m.const(math.inf)
+        lower, upper, follow = (m.ite(st.fin, x, inf) for x in (lower, upper, follow))
+    return lower, upper, it, cert, follow
 
 
 def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
@@ -271,7 +304,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         t0 = time.perf_counter()
         guards = a.get("guards", ctx.guards)
         choice = strategy.extract(ctx, a["v"], guards, a["maxer"], a["reacher"], a["reward"],
-                                  a["target"], a["region"], progress=a.get("progress"))
+                                  a["target"], a["region"], tol=max(epsilon, 1e-9),
+                                  progress=a.get("progress"))
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
         times["strategy"] = time.perf_counter() - t0

@@ -30,7 +30,6 @@ symbolically and decide, after measuring, which engine finishes.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Iterator
@@ -115,10 +114,10 @@ class Pipeline:
         return int(num_maybe * (BYTES_PER_STATE + BYTES_PER_TRANSITION * per_state))
 
     # ------------------------------------------------------------ symbolic finishes
-    def _symbolic_strategies(self, st: Stage, v, guards, region, progress=None):
+    def _symbolic_strategies(self, st: Stage, v, guards, region, progress=None, tol=1e-9):
         ctx = self.ctx
         choice = strategy.extract(ctx, v, guards, st.maxer, st.reacher, st.reward, st.target,
-                                  region, progress=progress)
+                                  region, tol=tol, progress=progress)
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
         return robot, human, choice
@@ -182,26 +181,19 @@ class Pipeline:
                         epsilon: float, sound: bool, max_iterations: int,
                         check_strategy: bool = True) -> Result:
         """Symbolic iteration (from ``v`` after ``done`` probe iterations), then strategies."""
-        ctx, m = self.ctx, self.ctx.m
+        ctx = self.ctx
         v = st.v0 if v is None else v
         t0 = time.perf_counter()
-        if sound:
-            lower, upper, it, cert = iteration.sound_iteration(
-                ctx, st.maybe, v, st.guards, st.maxer, st.reward, epsilon,
-                max_iterations - done, st.cap, sweeps="jacobi")
-        else:
-            lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer,
-                                                     st.reward, epsilon, max_iterations - done)
-            upper, cert = lower, False
+        lower, upper, it, cert, follow = sym_engine.iterate_stage(
+            ctx, st, v, epsilon=epsilon, sound=sound, max_iterations=max_iterations - done,
+            sweeps="jacobi" if sound else "chained")
         self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
-        if st.reward:
-            inf = m.const(math.inf)
-            lower, upper = m.ite(st.fin, lower, inf), m.ite(st.fin, upper, inf)
         self.stages["value"] = lower.node_count()
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
         self.partial = {"lower": lo, "upper": up, "iterations": it + done}
         t0 = time.perf_counter()
-        robot, human, choice = self._symbolic_strategies(st, lower, st.guards, st.region)
+        robot, human, choice = self._symbolic_strategies(st, follow, st.guards, st.region,
+                                                         tol=max(epsilon, 1e-9))
         self.times["strategy"] = time.perf_counter() - t0
         self.stages["strategy"] = robot.node_count
         if check_strategy:

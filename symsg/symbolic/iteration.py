@@ -39,10 +39,12 @@ log = logging.getLogger(__name__)
 INF = math.inf
 
 
-def _q(g, u, reward: bool):
-    """Q-value of one choice of group ``g`` given ``u = step.back(v)``: expectation (+ cost)."""
+def _q(g, u, reward: bool, delta: float = 0.0):
+    """Q-value of one choice of group ``g`` given ``u = step.back(v)``: expectation (+ cost,
+    + ``delta``: every cost raised by it, for :func:`proper_upper_bound`)."""
     q = g.expect(u)
-    return q + g.cost if reward and g.cost else q
+    c = g.cost + delta if reward else 0.0
+    return q + c if c else q
 
 
 def _fold(m, acc, guard, q, maximise: bool):
@@ -51,7 +53,7 @@ def _fold(m, acc, guard, q, maximise: bool):
     return t if acc is None else (acc.max(t) if maximise else acc.min(t))
 
 
-def bellman(ctx: Context, v, guards, maxer: int, reward: bool):
+def bellman(ctx: Context, v, guards, maxer: int, reward: bool, delta: float = 0.0):
     """One step: max over the maximiser's allowed choices, min over the other's."""
     m = ctx.m
     u = ctx.step.back(v)
@@ -60,7 +62,7 @@ def bellman(ctx: Context, v, guards, maxer: int, reward: bool):
         amax, amin = guards.get((g.index, maxer)), guards.get((g.index, 1 - maxer))
         if amax is None and amin is None:
             continue
-        q = _q(g, u, reward)
+        q = _q(g, u, reward, delta)
         if amax is not None:
             mx = _fold(m, mx, amax, q, True)
         if amin is not None:
@@ -242,3 +244,185 @@ def _refine(ctx, maybe, lower, upper, guards, maxer, reward, eps, max_iterations
         ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": total})
         lower = m.ite(maybe, bellman(ctx, lower, guards, maxer, reward), lower)
         upper = m.ite(maybe, bellman(ctx, upper, guards, maxer, reward), upper)
+
+
+# ---------------------------------------------------------------- zero-cost end components
+
+def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: float,
+                       max_iterations: int):
+    """A certified upper bound of the expected cost: the cost of the reacher's proper
+    strategy ``proper`` (choice ADD, 1 + group index) against a best response.
+
+    As the explicit engine (``explicit.iteration._proper_upper_bound``): every cost
+    is raised by ``delta = eps * max cost`` so that a guess above the fixed
+    game's value is a strict pre-fixpoint everywhere; ``U = w (1 + m) + m delta``
+    from the plain iterate ``w`` is accepted once ``B'(U) <= U`` for the fixed game
+    B' with the raised costs, and then ``U >= value of proper >= value``, and
+    ``B(U) <= B'(U) <= U`` for the whole game (the reacher minimises over more
+    choices, at lower costs). Returns ``(U, iterations, certified)``; when the check
+    keeps failing, the last guess, uncertified.
+    """
+    from .strategy import restricted_guards
+
+    m, zero = ctx.m, ctx.enc.zero
+    fixed = restricted_guards(ctx, guards, 1 - maxer, proper)
+    delta = eps * max([1.0] + [g.cost for g in ctx.groups])
+
+    def step(x):
+        return m.ite(maybe, bellman(ctx, x, fixed, maxer, True, delta), x)
+
+    w = zero * 1.0
+    it = 0
+    while it < max_iterations:
+        it += 1
+        ctx.check_time("iterate", {"iterations": it})
+        new = step(w)
+        converged = new.equal_sup_norm(w, eps / 10)
+        w = new
+        if converged:
+            break
+    margin = eps
+    upper = w
+    while it < max_iterations:
+        upper = m.ite(maybe, w * (1.0 + margin) + margin * delta, w)
+        if step(upper).gt(upper) == zero:
+            log.info("proper strategy's cost certified as an upper bound after %d steps", it)
+            return upper, it, True
+        it += 1
+        ctx.check_time("iterate", {"iterations": it})
+        w = w.max(step(w))
+        margin = min(2.0 * margin, 1.0)
+    return upper, it, False
+
+
+class _Inflation:
+    """Raise the lower bound on zero-cost end components (the dual of deflation).
+
+    Restrict the cost maximiser to its zero-cost choices that are optimal for the
+    upper bound; in the zero-cost end components ``Z`` of that restriction
+    (:func:`qualitative.zero_cost_end_components`) the maximiser can keep the play
+    forever, which costs the minimiser +inf, so the minimiser must leave ``Z`` by an
+    *exit* (one of its choices that costs or has an outcome outside ``Z``), and a
+    state of ``Z`` is worth at least the cheapest exit it can reach inside ``Z``.
+    That bound is a min-propagation fixpoint: ``b`` is the exits' Q-value (from the
+    lower bound) where they are, then ``b(s) := min(b(s), b(s'))`` over the staying
+    choices' outcomes ``s'``, until stable. Sound whoever steers inside ``Z`` (the
+    explicit engine bounds each maximal end component by its own exits instead).
+    Where this bound stays below the value, both bounds become stationary and
+    :func:`proper_cost_iteration` reports them uncertified. ``Z`` and the optimal
+    choices (within ``tol`` of ``B(upper)``) are recomputed at iterations 1, 2, 4,
+    8, ... (the optimal choices settle).
+    """
+
+    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
+        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
+        self.next = 1
+        self.z = ctx.enc.zero
+        self.exits: list = []
+        self.stay: list = []
+
+    def _recompute(self, upper):
+        from . import qualitative
+
+        ctx, m = self.ctx, self.ctx.m
+        u = ctx.step.back(upper)
+        qs = {gi: _q(ctx.groups[gi], u, True) for (gi, p) in self.guards if p == self.maxer}
+        best = None              # optimal: compared with B(upper), not with upper (not a fixpoint)
+        for gi, q in qs.items():
+            best = _fold(m, best, self.guards[(gi, self.maxer)], q, True)
+        restricted = {}
+        for (gi, p), a in self.guards.items():
+            g = ctx.groups[gi]
+            if p == self.maxer:
+                if g.cost != 0:
+                    continue
+                a = a & qs[gi].ge(best - best.max(1.0) * self.tol)
+            restricted[(gi, p)] = a
+        self.z = z = qualitative.zero_cost_end_components(ctx, restricted, self.maybe)
+        uz = ctx.step.back(z)
+        self.exits, self.stay = [], []
+        for (gi, p), a in restricted.items():
+            g = ctx.groups[gi]
+            inside = z & g.all(uz) if g.cost == 0 else ctx.enc.zero
+            if inside != ctx.enc.zero and (a & inside) != ctx.enc.zero:
+                self.stay.append((g, a & inside))
+            if p != self.maxer:
+                ex = a & z & ~inside
+                if ex != ctx.enc.zero:
+                    self.exits.append((g, ex))
+
+    def __call__(self, lower, upper, it: int):
+        m = self.ctx.m
+        if it >= self.next:
+            self._recompute(upper)
+            self.next = 2 * it
+        if self.z == self.ctx.enc.zero or not self.exits:
+            return lower
+        u = self.ctx.step.back(lower)
+        b = None
+        for g, ex in self.exits:
+            b = _fold(m, b, ex, _q(g, u, True), False)
+        inf = m.const(INF)
+        b = m.ite(self.z, b, inf)
+        while True:
+            ub = self.ctx.step.back(b)
+            nb = b
+            for g, a in self.stay:
+                succ = None
+                for _, eff in g.outcomes:
+                    t = eff.pre(ub)
+                    succ = t if succ is None else succ.min(t)
+                nb = nb.min(m.ite(a, succ, inf))
+            if nb == b:
+                break
+            b = nb
+        return m.ite(self.z, lower.max(b.min(upper)), lower)
+
+
+def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper, eps: float,
+                          sound: bool, max_iterations: int):
+    """Expected costs with zero-cost end components: iterate down from a proper strategy.
+
+    A play that never accepts costs +inf, so the cost minimiser (the reacher) must
+    reach acceptance almost surely; with zero-cost end components the least
+    fixpoint, which iteration from below approaches, lets it idle there for free.
+    Every fixpoint above the value is the value (``explicit.iteration.
+    proper_cost_iteration`` gives the argument, after Bertsekas and Yu), so Jacobi
+    steps ``U := min(U, B(U))`` from :func:`proper_upper_bound` descend to it. Plain:
+    until successive iterates differ by < eps (``lower == upper``, uncertified).
+    Sound: ``lower`` (from below, a sub-fixpoint) rises by Jacobi steps and
+    :class:`_Inflation`; certified once ``upper - lower <= eps * max(1, lower)`` at
+    the initial state. Returns ``(lower, upper, iterations, certified)``.
+    """
+    m = ctx.m
+    upper, it, ok = proper_upper_bound(ctx, maybe, guards, maxer, proper, eps, max_iterations)
+
+    def down(x):
+        return m.ite(maybe, bellman(ctx, x, guards, maxer, True).min(x), x)
+
+    if not sound:
+        while it < max_iterations:
+            it += 1
+            ctx.check_time("iterate", {"lower": ctx.value_at_initial(upper), "iterations": it})
+            new = down(upper)
+            if new.equal_sup_norm(upper, eps):
+                return new, new, it, False
+            upper = new
+        return upper, upper, it, False
+    inflate = _Inflation(ctx, guards, maxer, maybe)
+    while True:
+        lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
+        if ok and up - lo <= eps * max(1.0, abs(lo)):
+            return lower, upper, it, True
+        if it >= max_iterations:
+            return lower, upper, it, False
+        it += 1
+        ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
+        new_upper = down(upper)
+        new_lower = m.ite(maybe, bellman(ctx, lower, guards, maxer, True), lower).max(lower)
+        new_lower = inflate(new_lower, new_upper, it)
+        if new_upper == upper and new_lower == lower and it > inflate.next // 2:
+            log.info("zero-cost end components: bounds stationary at [%g, %g] (the union "
+                     "bound of the inflation); not certified", lo, up)
+            return lower, upper, it, False
+        lower, upper = new_lower, new_upper

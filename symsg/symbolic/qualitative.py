@@ -281,6 +281,31 @@ def _closed(ctx: Context, guards, player: int, x, target, choice) -> bool:
     return True
 
 
+def zero_cost_end_components(ctx: Context, guards, within):
+    """The states of ``within`` that can stay in it forever by zero-cost choices alone.
+
+    ``nu X. within & (some enabled zero-cost choice of the state's owner has all its
+    outcomes in X)``: the union of the end components of the game restricted to its
+    zero-cost choices, with the states that lead into them by such choices. It is
+    empty exactly when there is no zero-cost end component in ``within`` (a nonempty
+    X is closed under its staying choices, so it contains a bottom component of
+    them). ``guards`` decide which choices count (a player restricted to some of its
+    choices, e.g. the cost maximiser to its optimal ones, keeps only those).
+    """
+    zero = [(g, a) for g in ctx.groups if g.cost == 0
+            for p in (0, 1) if (a := guards.get((g.index, p))) is not None]
+    x = within & ctx.reach
+    if not zero:
+        return ctx.enc.zero
+    while x != ctx.enc.zero:
+        ux = ctx.step.back(x)
+        new = x & disjoin([a & g.all(ux) for g, a in zero], ctx.enc.zero)
+        if new == x:
+            break
+        x = new
+    return x
+
+
 # ---------------------------------------------------------------- breadth-first reference
 
 def attractor_bfs(ctx: Context, guards, player: int, target, within=None):

@@ -70,20 +70,31 @@ class SymbolicStrategy:
 
 
 def _optimal(ctx: Context, v, guards, maxer: int, reward: bool, tol: float):
-    """Per (group, player): allowed choices whose Q-value equals the state's value (within tol)."""
+    """Per (group, player): allowed choices whose Q-value is within ``tol`` (relative for
+    costs) of the best choice's, ``B(v)``: compared with ``B(v)`` rather than with ``v``, a state keeps an
+    optimal choice when the iterate is not a fixpoint to within ``tol`` (plain iteration
+    stops when successive iterates differ by epsilon, which may exceed ``tol``)."""
+    from .iteration import _fold, _q
+
+    m = ctx.m
     u = ctx.step.back(v)
-    opt = {}
+    qs, best = [], [None, None]
     for g in ctx.groups:
         pair = [guards.get((g.index, p)) for p in (0, 1)]
         if pair[0] is None and pair[1] is None:
             continue
-        q = g.expect(u)
-        if reward and g.cost:
-            q = q + g.cost
+        q = _q(g, u, reward)
+        qs.append((g, pair, q))
+        for p in (0, 1):
+            if pair[p] is not None:
+                best[p] = _fold(m, best[p], pair[p], q, p == maxer)
+    opt = {}
+    for g, pair, q in qs:
         for p in (0, 1):
             if pair[p] is None:
                 continue
-            good = q.ge(v - tol) if p == maxer else q.le(v + tol)
+            slack = best[p].max(1.0) * tol if reward else tol     # costs: relative
+            good = q.ge(best[p] - slack) if p == maxer else q.le(best[p] + slack)
             opt[(g.index, p)] = pair[p] & good
     return opt
 
