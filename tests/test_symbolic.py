@@ -300,6 +300,36 @@ def test_free_self_loop_is_not_free():
         assert res.stats["dd_nodes"]["zero_cost_ec"] > 1      # detected (not the constant 0)
 
 
+@settings(**SETTINGS)
+@given(games())
+def test_split_conditional_effects_equal_their_relation(game):
+    """``Effect.compile_cases``: inside the group's guard on the reachable states, the
+    case-by-case cofactors give the relation's ``pre`` for a value and a set."""
+    from symsg.symbolic import engine, transitions
+
+    ctx, _ = engine.build(game)
+    m, enc = ctx.m, ctx.enc
+    bits = enc.state_bits
+    value = m.const(0.0)
+    for k, b in enumerate(bits):
+        value = value + m.var(b) * float(k + 1) * 0.37
+    subset = m.var(bits[0]) if bits else enc.one
+    care_states = ctx.game_reach
+    for g in ctx.groups:
+        for _, eff in g.outcomes:
+            if eff.pre_cases is None:
+                continue
+            care = g.guard & care_states
+            split = eff.pre_cases
+            for f in (value, subset):
+                got = eff.pre(f)
+                eff.pre_cases = None
+                want = eff.pre(f)
+                eff.pre_cases = split
+                assert care * got == care * want
+    assert transitions.compile_cases(ctx) == 0      # idempotent: nothing left to split
+
+
 def _action_index(game, res, ps):
     name = res.strategy.action(ps[0], ps[1])
     if name is None or name == "<deadlock>":

@@ -34,7 +34,7 @@ from symsg.errors import MemoryLimit, ModelError, ResourceLimit
 from symsg.model import ir
 from symsg.model.solution import Result, check_objective
 
-from . import iteration, qualitative, reach, strategy
+from . import iteration, qualitative, reach, strategy, transitions
 from .context import Context
 
 log = logging.getLogger(__name__)
@@ -74,6 +74,9 @@ def build(game: ir.Game, *, order: str = DEFAULT_ORDER, timeout: float | None = 
     times["build"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     reach.reachable(ctx)
+    split = transitions.compile_cases(ctx)
+    if split:
+        log.info("transitions: %d conditional effects split into cases", split)
     times["reach"] = time.perf_counter() - t0
     return ctx, times
 

@@ -64,6 +64,8 @@ class Effect:
         #: for a merge of simple effects (:func:`merge_exclusive`): (condition ADD, effect)
         #: per member, the conditions disjoint; ``pre``/``post`` then work member by member
         self.cases = cases
+        #: ``cases`` valid inside a care set only, used by ``pre`` (:meth:`compile_cases`)
+        self.pre_cases = None
         self.assigns = assigns
         self.vars = tuple(v for v, _ in assigns)
         self.simple = all(len(c) == 1 and c[0][0] == ir.TRUE for _, c in assigns)
@@ -94,6 +96,53 @@ class Effect:
     def identity(self) -> bool:
         return not self.vars
 
+    def compile_cases(self, care, limit: int = 16) -> bool:
+        """Split a conditional effect into unconditional ones where ``care`` holds.
+
+        Each combination of branches (the first condition that holds, or none:
+        unchanged) of the changed variables is a case, its condition the
+        conjunction; combinations that are empty inside ``care`` (a group's
+        guard on the reachable states: "at most one object in the gripper") are
+        dropped. With at most ``limit`` cases, :meth:`pre` then cofactors case by
+        case instead of multiplying by the relation and abstracting the primed
+        bits: pick-and-place's "the human leaves and drops what it holds" (one
+        case per object) took 15% of value iteration by its relation. Outside
+        ``care`` the result is 0 (callers mask by the guard and the reachable
+        states); :meth:`post` keeps the relation (reachability runs before).
+        """
+        if self.simple or self.cases is not None or self.pre_cases is not None or not self.vars:
+            return False
+        enc = self.enc
+        per_var = []
+        for var, conds in self.assigns:
+            branches, rem = [], enc.one
+            for cond, val in conds:
+                c = enc.expr(cond)
+                branches.append((rem & c, val))
+                rem = rem & ~c
+            branches.append((rem, None))
+            per_var.append((var, branches))
+        cases: list = []
+
+        def split(i, cond, assigns):
+            if len(cases) > limit:
+                return
+            if i == len(per_var):
+                cases.append((cond, Effect(enc, tuple((v, ((ir.TRUE, val),))
+                                                      for v, val in assigns))))
+                return
+            var, branches = per_var[i]
+            for c, val in branches:
+                sub = cond & c
+                if sub != enc.zero:
+                    split(i + 1, sub, assigns if val is None else assigns + [(var, val)])
+
+        split(0, care, [])
+        if len(cases) > limit:
+            return False
+        self.pre_cases = cases
+        return True
+
     def new_value(self, var: int, value: int):
         """0/1 ADD over the pre-state: the new value of ``var`` is ``value``."""
         enc = self.enc
@@ -113,15 +162,16 @@ class Effect:
             return f
         if self.simple:
             return f.restrict(self.cofactor)
-        if self.cases is not None:
+        cases = self.cases if self.cases is not None else self.pre_cases
+        if cases is not None:
             # the conditions are disjoint, so the terms have disjoint supports: "+" joins
             # values exactly ("|" would not: Cudd_addOr returns 0 for 0.5 | 0), "|" sets
             boolean = f.is_boolean_known
             out = None
-            for cond, eff in self.cases:
+            for cond, eff in cases:
                 g = cond & f.restrict(eff.cofactor)
                 out = g if out is None else (out | g if boolean else out + g)
-            return out
+            return self.enc.zero if out is None else out      # no case: empty care set
         return (f.permute(self.swap) * self.relation).sum_abstract(self._nxt_vars)
 
     def post(self, states):
@@ -410,3 +460,19 @@ class ProductStep:
 
     def initial(self, state) -> int:
         return self.aut.step(self.aut.initial, state)
+
+
+def compile_cases(ctx) -> int:
+    """:meth:`Effect.compile_cases` for every conditional effect, inside its group's guard on
+    the reachable states (after reachability); returns how many were split."""
+    care_states = ctx.game_reach if ctx.game_reach is not None else ctx.reach
+    done = 0
+    for g in ctx.groups:
+        care = None
+        for _, eff in g.outcomes:
+            if eff.simple or eff.cases is not None or eff.pre_cases is not None or not eff.vars:
+                continue
+            if care is None:
+                care = g.guard & care_states
+            done += eff.compile_cases(care)
+    return done
