@@ -101,9 +101,10 @@ class Sweeps:
     batch of all the maximiser's groups) 265 sweeps 30.5 s, chained 61 sweeps
     18.6 s; switching from chained to Gauss-Seidel sweeps once the ADD was
     stable regrew it (8e3 -> 2.9e4 nodes: 30 s), so the sweeps stay chained.
-    Past the peak a chained sweep does 12 minimiser updates for ~5 Jacobi
-    steps of progress on the slow part (the human's 5% chance of quitting
-    per move): that tail is what is left. Not a win everywhere: pickplace-lost
+    The error then decays by ~0.775 per sweep (0.95^5: the human's 5% chance
+    of quitting per move); updating the minimiser after every other batch
+    only (5 updates instead of 10 per sweep at 4 x 8) took as many sweeps and
+    no less time (17.2 / 17.9 s against 16.7 / 15.8 s). Not a win everywhere: pickplace-lost
     3 x 25 took 95 s against 76 s by Jacobi steps (a chained sweep there costs
     ~5.5 Jacobi steps and the peak is short), pickplace prob 3 x 6 Rmin 13.4 s
     against 7.0 s; strategy checks use Jacobi steps (``engine.analyse``).
