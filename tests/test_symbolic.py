@@ -16,6 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symsg.model import ir
+from symsg import auto
 from symsg.explicit import solve as explicit_solve
 from symsg.symbolic import ORDERS, model_stats, solve
 
@@ -298,6 +299,11 @@ def test_free_self_loop_is_not_free():
         assert res.strategy.action((0, 0), 0) == "go"
         assert res.certified == sound
         assert res.stats["dd_nodes"]["zero_cost_ec"] > 1      # detected (not the constant 0)
+        # auto probes by iterating from below (towards the least fixpoint, 0 here) and then
+        # finishes symbolically through the same stage
+        res = auto.solve(game, "rmin", sound=sound)
+        assert res.engine == "auto(symbolic)" and close(res.value, 1.0)
+        assert res.strategy.action((0, 0), 0) == "go"
 
 
 @settings(**SETTINGS)
