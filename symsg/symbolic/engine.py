@@ -247,6 +247,17 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     return out
 
 
+def strategy_tolerance(reward: bool, epsilon: float) -> float:
+    """How far from the best Q-value a choice may be and still count as optimal.
+
+    Costs: ``max(epsilon, 1e-9)`` (relative), as the explicit engine, so that a proper
+    choice tied with a free cycle's (iterated from above) is not lost to rounding.
+    Probabilities: 1e-9. The wider tolerance there let the progress rule pick slower
+    plans (PDDL pickplace-lost 3 x 9: the strategy check took 39.5 s instead of 9.2 s
+    for the same strategy value to 2e-7)."""
+    return max(epsilon, 1e-9) if reward else 1e-9
+
+
 def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
                   max_iterations: int, sweeps: str = "chained"):
     """The numerical stage from the sub-fixpoint ``v``: ``(lower, upper, iterations,
@@ -307,7 +318,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         t0 = time.perf_counter()
         guards = a.get("guards", ctx.guards)
         choice = strategy.extract(ctx, a["v"], guards, a["maxer"], a["reacher"], a["reward"],
-                                  a["target"], a["region"], tol=max(epsilon, 1e-9),
+                                  a["target"], a["region"],
+                                  tol=strategy_tolerance(a["reward"], epsilon),
                                   progress=a.get("progress"))
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])

@@ -192,8 +192,9 @@ class Pipeline:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
         self.partial = {"lower": lo, "upper": up, "iterations": it + done}
         t0 = time.perf_counter()
+        tol = sym_engine.strategy_tolerance(st.reward, epsilon)
         robot, human, choice = self._symbolic_strategies(st, follow, st.guards, st.region,
-                                                         tol=max(epsilon, 1e-9))
+                                                         tol=tol)
         self.times["strategy"] = time.perf_counter() - t0
         self.stages["strategy"] = robot.node_count
         if check_strategy:
