@@ -71,9 +71,10 @@ class SymbolicStrategy:
 
 def _optimal(ctx: Context, v, guards, maxer: int, reward: bool, tol: float):
     """Per (group, player): allowed choices whose Q-value is within ``tol`` (relative for
-    costs) of the best choice's, ``B(v)``: compared with ``B(v)`` rather than with ``v``, a state keeps an
-    optimal choice when the iterate is not a fixpoint to within ``tol`` (plain iteration
-    stops when successive iterates differ by epsilon, which may exceed ``tol``)."""
+    costs) of the best choice's, ``B(v)``. Compared with ``B(v)`` rather than with ``v``,
+    a state keeps an optimal choice when the iterate is not a fixpoint to within ``tol``
+    (plain iteration stops when successive iterates differ by epsilon, which may exceed
+    ``tol``)."""
     from .iteration import _fold, _q
 
     m = ctx.m
