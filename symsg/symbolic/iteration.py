@@ -324,20 +324,17 @@ class _Inflation:
 
     def _recompute(self, upper):
         from . import qualitative
+        from .strategy import _optimal
 
-        ctx, m = self.ctx, self.ctx.m
-        u = ctx.step.back(upper)
-        qs = {gi: _q(ctx.groups[gi], u, True) for (gi, p) in self.guards if p == self.maxer}
-        best = None              # optimal: compared with B(upper), not with upper (not a fixpoint)
-        for gi, q in qs.items():
-            best = _fold(m, best, self.guards[(gi, self.maxer)], q, True)
+        ctx = self.ctx
+        # the maximiser's optimal choices: within tol of B(upper) (upper is no fixpoint)
+        opt = _optimal(ctx, upper, self.guards, self.maxer, True, self.tol)
         restricted = {}
         for (gi, p), a in self.guards.items():
-            g = ctx.groups[gi]
             if p == self.maxer:
-                if g.cost != 0:
+                if ctx.groups[gi].cost != 0:
                     continue
-                a = a & qs[gi].ge(best - best.max(1.0) * self.tol)
+                a = opt[(gi, p)]
             restricted[(gi, p)] = a
         self.z = z = qualitative.zero_cost_end_components(ctx, restricted, self.maybe)
         uz = ctx.step.back(z)

@@ -96,6 +96,12 @@ class Effect:
     def identity(self) -> bool:
         return not self.vars
 
+    @property
+    def splittable(self) -> bool:
+        """Conditional and not split yet (:meth:`compile_cases`)."""
+        return not (self.simple or self.cases is not None or self.pre_cases is not None
+                    or not self.vars)
+
     def compile_cases(self, care, limit: int = 16) -> bool:
         """Split a conditional effect into unconditional ones where ``care`` holds.
 
@@ -106,11 +112,11 @@ class Effect:
         dropped. With at most ``limit`` cases, :meth:`pre` then cofactors case by
         case instead of multiplying by the relation and abstracting the primed
         bits: pick-and-place's "the human leaves and drops what it holds" (one
-        case per object) took 15% of value iteration by its relation. Outside
+        case per object) took 14% of value iteration by its relation. Outside
         ``care`` the result is 0 (callers mask by the guard and the reachable
         states); :meth:`post` keeps the relation (reachability runs before).
         """
-        if self.simple or self.cases is not None or self.pre_cases is not None or not self.vars:
+        if not self.splittable:
             return False
         enc = self.enc
         per_var = []
@@ -470,7 +476,7 @@ def compile_cases(ctx) -> int:
     for g in ctx.groups:
         care = None
         for _, eff in g.outcomes:
-            if eff.simple or eff.cases is not None or eff.pre_cases is not None or not eff.vars:
+            if not eff.splittable:
                 continue
             if care is None:
                 care = g.guard & care_states
