@@ -122,7 +122,11 @@ def test_random_games_auto_equals_explicit(game, objective, path, sound):
     assert {k: res.stats[k] for k in COUNTS} == {k: ref.stats[k] for k in COUNTS}
     assert res.engine in ("auto(symbolic)", "auto(hybrid)")
     if sound and not math.isinf(ref.value):
-        assert res.lower - 1e-9 <= ref.value <= res.upper + 1e-9
+        # against the explicit engine's certified interval: its plain value (epsilon 1e-9,
+        # relative for costs) can itself be 2e-9 below a cost of 6, below a sound lower bound
+        exact = explicit.solve(game, objective, epsilon=1e-12, sound=True)
+        assert exact.certified
+        assert res.lower - 1e-9 <= exact.upper and exact.lower <= res.upper + 1e-9
 
 
 def test_cli_json_reports_engine_choice():
