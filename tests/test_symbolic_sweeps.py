@@ -99,3 +99,58 @@ def test_expensive_chains_fall_back_to_gauss_seidel(monkeypatch):
     monkeypatch.setattr(iteration, "MAX_CHAIN_COST", 1.0)
     sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, "chained")
     assert sweep.mode == "gauss-seidel" and len(sweep.batches) == 1
+
+
+def _per_group(ctx, guards, player, u, reward, maximise, delta=0.0):
+    """The extremum over ``player``'s allowed choices, one Q-value per group (the reference
+    for ``iteration.extremum``'s classes)."""
+    acc = None
+    for g in ctx.groups:
+        a = guards.get((g.index, player))
+        if a is not None:
+            acc = iteration._fold(ctx.m, acc, a, iteration._q(g, u, reward, delta), maximise)
+    return acc
+
+
+def _check_classes(ctx, v, reward, delta):
+    u = ctx.step.back(v)
+    for player in (0, 1):
+        for maximise in (True, False):
+            ref = _per_group(ctx, ctx.guards, player, u, reward, maximise, delta)
+            got = iteration.extremum(ctx.m, iteration.player_classes(ctx, ctx.guards, player),
+                                     u, reward, maximise, delta=delta)
+            if ref is None:
+                assert got is None
+                continue
+            # equal where the player moves (masked the same: +-inf where nothing is allowed)
+            diff = (got - ref).max(ref - got)
+            finite = ref.lt(float("inf")) & ref.gt(-float("inf"))
+            assert (ctx.m.ite(finite, diff, 0.0).gt(1e-12) & ctx.reach) == ctx.enc.zero
+            assert (ctx.m.ite(finite, 0.0, got.ne(ref)) & ctx.reach) == ctx.enc.zero
+
+
+@settings(**{**SETTINGS, "max_examples": 60})
+@given(games(), st.booleans(), st.integers(0, 4), st.sampled_from([0.0, 0.25]))
+def test_affine_classes_give_the_per_group_extremum(game, reward, steps, delta):
+    ctx, _ = engine.build(game)
+    v = ctx.m.ite(ctx.reach & ctx.accepting, 1.0, 0.0)
+    for _ in range(steps):
+        v = ctx.m.ite(ctx.accepting, v,
+                      iteration.bellman(ctx, v, ctx.guards, 0, reward).max(0.0).min(50.0))
+    _check_classes(ctx, v, reward, delta)
+
+
+def test_the_humans_quitting_makes_one_class_on_pickplace_lost():
+    game = pickplace_game(3, 6, "lost")
+    ctx, maxer, maybe, v0 = _stage(game, "pmax")
+    human = [g for g in ctx.groups if (g.index, 1) in ctx.guards]
+    classes = iteration.player_classes(ctx, ctx.guards, 1)
+    # moves to l, grasp-or-place per object: one class with tail "quit" (5%); then the
+    # move to TERM (quits for sure) and the wait (drops what the human holds)
+    assert max(len(c[3]) for c in classes) == len(human) - 2
+    big = max(classes, key=lambda c: len(c[3]))
+    assert big[0] == pytest.approx(0.95) and len(big[1]) == 1
+    v = v0
+    for _ in range(3):
+        v = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False)(v)
+    _check_classes(ctx, v, False, 0.0)

@@ -53,20 +53,67 @@ def _fold(m, acc, guard, q, maximise: bool):
     return t if acc is None else (acc.max(t) if maximise else acc.min(t))
 
 
+def affine_classes(items: list) -> list[tuple[float, list, float, list]]:
+    """``items`` ((group, guard) pairs) in classes whose Q-values differ in one outcome only.
+
+    A group's Q-value is ``p * u(head(s)) + T(s) + cost`` with ``head`` its most
+    likely outcome and ``T`` the expectation over the others. Groups with the same
+    ``p``, cost and ``T`` (the same other outcomes, as cofactors: :attr:`Effect.key`)
+    form a class, and since ``x -> p * x + T + cost`` is increasing (``p > 0``) the
+    extremum over a class's masked choices is ``p * ext_a mask_a(u(head_a)) + T +
+    cost``: one scaling and one sum per class instead of per group (floating-point
+    rounding is monotone too, so the numbers are those of the per-group fold).
+    Pick-and-place with a human who quits with 5% at every step: all the human's
+    moves, grasps and places are one class (``T`` = 5% "quit"). Returns
+    ``(p, tail outcomes, cost, [(group, head effect, guard), ...])`` in first-seen order.
+    """
+    classes: dict = {}
+    for g, a in items:
+        outs = g.outcomes
+        hi = max(range(len(outs)), key=lambda i: outs[i][0])
+        p, head = outs[hi]
+        tail = [outs[i] for i in range(len(outs)) if i != hi]
+        keys = [(q, e.key) for q, e in tail]
+        key = ((p, g.cost, tuple(sorted(keys))) if all(k is not None for _, k in keys)
+               else ("group", g.index))
+        cls = classes.get(key)
+        if cls is None:
+            cls = classes[key] = (p, tail, g.cost, [])
+        cls[3].append((g, head, a))
+    return list(classes.values())
+
+
+def extremum(m, classes, u, reward: bool, maximise: bool, acc=None, delta: float = 0.0):
+    """``acc`` max= (min=) the Q-value of every allowed choice of ``classes``
+    (:func:`affine_classes`) given ``u = step.back(v)``; masked -inf (+inf) where none is."""
+    for p, tail, cost, members in classes:
+        x = None
+        for _, head, a in members:
+            x = _fold(m, x, a, head.pre(u), maximise)
+        if p != 1.0:
+            x = x * p
+        for q, eff in tail:
+            t = eff.pre(u)
+            x = x + (t if q == 1.0 else t * q)
+        c = cost + delta if reward else 0.0
+        if c:
+            x = x + c
+        acc = x if acc is None else (acc.max(x) if maximise else acc.min(x))
+    return acc
+
+
+def player_classes(ctx: Context, guards, player: int) -> list:
+    """:func:`affine_classes` of ``player``'s allowed choices in ``guards``, group order."""
+    return affine_classes([(g, guards[(g.index, player)]) for g in ctx.groups
+                           if (g.index, player) in guards])
+
+
 def bellman(ctx: Context, v, guards, maxer: int, reward: bool, delta: float = 0.0):
     """One step: max over the maximiser's allowed choices, min over the other's."""
     m = ctx.m
     u = ctx.step.back(v)
-    mx = mn = None
-    for g in ctx.groups:
-        amax, amin = guards.get((g.index, maxer)), guards.get((g.index, 1 - maxer))
-        if amax is None and amin is None:
-            continue
-        q = _q(g, u, reward, delta)
-        if amax is not None:
-            mx = _fold(m, mx, amax, q, True)
-        if amin is not None:
-            mn = _fold(m, mn, amin, q, False)
+    mx = extremum(m, player_classes(ctx, guards, maxer), u, reward, True, delta=delta)
+    mn = extremum(m, player_classes(ctx, guards, 1 - maxer), u, reward, False, delta=delta)
     mx = m.const(-INF) if mx is None else mx
     mn = m.const(INF) if mn is None else mn
     return m.ite(ctx.turn_is(maxer), mx, mn)
@@ -136,21 +183,19 @@ class Sweeps:
                 self.mode = mode = "gauss-seidel"
         # [[]]: a maximiser without choices still gets the minimiser's updates
         self.batches = (chain if mode == "chained" else flat) or [[]]
+        self.batch_classes = [affine_classes(b) for b in self.batches]
+        self.min_classes = affine_classes(self.groups[1 - maxer])
 
-    def _max(self, v, batch):
+    def _max(self, v, classes):
         m = self.ctx.m
         u = self.ctx.step.back(v)
-        acc = v
-        for g, a in batch:
-            acc = _fold(m, acc, a, _q(g, u, self.reward), True)
+        acc = extremum(m, classes, u, self.reward, True, acc=v)
         return m.ite(self.region[self.maxer], acc, v)
 
     def _min(self, v):
         m = self.ctx.m
         u = self.ctx.step.back(v)
-        acc = None
-        for g, a in self.groups[1 - self.maxer]:
-            acc = _fold(m, acc, a, _q(g, u, self.reward), False)
+        acc = extremum(m, self.min_classes, u, self.reward, False)
         if acc is None:
             return v
         return m.ite(self.region[1 - self.maxer], acc, v)
@@ -160,8 +205,8 @@ class Sweeps:
         if self.mode == "jacobi":
             return self.ctx.m.ite(self.maybe,
                                   bellman(self.ctx, v, self.guards, self.maxer, self.reward), v)
-        for batch in self.batches:
-            v = self._min(self._max(v, batch))
+        for classes in self.batch_classes:
+            v = self._min(self._max(v, classes))
         return v
 
 
@@ -357,9 +402,7 @@ class _Inflation:
         if self.z == self.ctx.enc.zero or not self.exits:
             return lower
         u = self.ctx.step.back(lower)
-        b = None
-        for g, ex in self.exits:
-            b = _fold(m, b, ex, _q(g, u, True), False)
+        b = extremum(m, affine_classes(self.exits), u, True, False)
         inf = m.const(INF)
         b = m.ite(self.z, b, inf)
         while True:

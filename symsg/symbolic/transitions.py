@@ -97,6 +97,17 @@ class Effect:
         return not self.vars
 
     @property
+    def key(self):
+        """A hashable name of the successor function when it is the same everywhere (a
+        simple effect or the identity: a cofactor), else None: :meth:`pre` of a case
+        split is 0 outside its care set, so it cannot stand for another group's effect."""
+        if not self.vars:
+            return ()
+        if self.simple:
+            return tuple(sorted(self.cofactor.items()))
+        return None
+
+    @property
     def splittable(self) -> bool:
         """Conditional and not split yet (:meth:`compile_cases`)."""
         return not (self.simple or self.cases is not None or self.pre_cases is not None
@@ -286,7 +297,9 @@ def _merged_effect(enc: Encoding, members: list[tuple[ir.Expr, object, Effect]])
             continue
         assigns.append((var, tuple((ir.conj(cond, c), v) for cond, es in per for c, v in es)))
     cases = None
-    if all(eff.simple for _, _, eff in members):
+    same = all(len(es) == 1 and es[0][0] == ir.TRUE for _, es in assigns)
+    if not same and all(eff.simple for _, _, eff in members):
+        # (the same effect for every member, the human quitting: one shared cofactor)
         cases = [(guard, eff) for _, guard, eff in members]
     return Effect(enc, tuple(assigns), cases)
 
