@@ -340,3 +340,21 @@ def test_dot_export_has_every_node():
     labels = [line for line in text.splitlines() if "label=" in line and "shape=plaintext" not in line]
     assert len(labels) == f.node_count()
     assert text.count("->") == 1 + 2 * (f.node_count() - f.leaf_count())
+
+
+@DD
+@given(functions(), st.integers(-3, 40), st.sampled_from([1.0, 1 / 3, 1e-7, 123.456, -0.7]))
+def test_round_down_is_floor_on_the_binary_grid(nt, k, scale):
+    n, t = nt
+    m = manager()
+    f = build(m, t) * scale
+    a = brute(t, n) * scale
+    with np.errstate(all="ignore"):
+        grid = 2.0 ** k
+        expected = np.where(np.isfinite(a), np.floor(a * grid) / grid, a)
+    got = to_array(f.round_down(k), n)
+    assert np.array_equal(got, expected, equal_nan=True)     # exactly, not within a tolerance
+    assert np.all((got <= a) | np.isnan(a))
+    # values on the grid stay, and a coarser grid keeps fewer or as many leaves
+    assert f.round_down(k).round_down(k) == f.round_down(k)
+    assert f.round_down(k).leaf_count() <= f.leaf_count()

@@ -63,15 +63,47 @@ def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, o
         v = new
 
 
-@settings(**{**SETTINGS, "max_examples": 30})
-@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES))
-def test_sweeps_converge_to_the_explicit_value(game, objective, mode):
+@settings(**{**SETTINGS, "max_examples": 40})
+@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)),
+       st.booleans())
+def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximate):
     ctx, maxer, maybe, v0 = _stage(game, objective)
     v, _, converged = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False,
-                                                1e-10, 100_000, sweeps=mode)
+                                                1e-10, 100_000, sweeps=mode,
+                                                approximate=approximate)
     assert converged
     ref = explicit.solve(game, objective, sound=True, epsilon=1e-8)
     assert ctx.value_at_initial(v) == pytest.approx(ref.value, abs=1e-6)
+    # rounded down or not, an iterate never passes the value
+    _, upper, _, cert = iteration.sound_iteration(ctx, maybe, v0, ctx.guards, maxer, False,
+                                                  1e-8, 100_000, 1.0)
+    assert cert and _le(ctx, v, upper)
+
+
+def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypatch):
+    game = pickplace_game(3, 8, "lost")
+    ctx, maxer, maybe, v0 = _stage(game, "pmax")
+    sizes: list[int] = []
+    real = iteration.Sweeps.__call__
+
+    def traced(self, v):
+        new = real(self, v)
+        sizes.append(new.node_count())
+        return new
+    monkeypatch.setattr(iteration.Sweeps, "__call__", traced)
+    out = {}
+    for approximate in (False, True):
+        sizes.clear()
+        sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False)
+        v, n, ok = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7,
+                                             100_000, sweeps=sweep, approximate=approximate)
+        assert ok
+        out[approximate] = (ctx.value_at_initial(v), max(sizes), n, sweep.grid)
+    (exact, peak_exact, n_exact, _), (approx, peak_approx, n_approx, grid) = out[False], out[True]
+    assert approx == pytest.approx(exact, abs=1e-6)
+    assert peak_approx < peak_exact / 1.5          # measured: 2296 -> 1196 nodes
+    assert n_approx <= n_exact + 5
+    assert grid is not None and 2.0 ** -grid < 1e-7
 
 
 def test_chained_sweeps_beat_jacobi_on_pickplace_lost():

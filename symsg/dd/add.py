@@ -87,6 +87,7 @@ OR = ADDRESSES["Cudd_addOr"]
 XOR = ADDRESSES["Cudd_addXor"]
 XNOR = ADDRESSES["Cudd_addXnor"]
 GT = ADDRESSES["Cudd_addOneZeroMaximum"]  # 1 where f > g, else 0 (exact comparison)
+_ROUND_MAGIC = 1.5 * 2.0 ** 52   # x + M - M is x rounded to an integer, |x| < 2**51
 
 
 def _wrap(m: "Manager", node: int | None, boolean: bool = False) -> "Add":
@@ -277,6 +278,22 @@ class Add:
     def threshold_gt(self, c: float) -> "Add":
         """0/1 ADD of ``self > c``."""
         return self.gt(float(c))
+
+    def round_down(self, k: int) -> "Add":
+        """Every value rounded down to a multiple of ``2**-k`` (+-inf kept).
+
+        In binary floating point, by CUDD arithmetic only: ``a = x * 2**k`` (exact),
+        the nearest integer ``r`` of ``a`` by adding and subtracting 1.5 * 2**52, then
+        ``r - [r > a]``: exactly ``floor(a)`` for ``|a| < 2**51``, and never above
+        ``a`` beyond (where the grid is finer than the doubles anyway). Merging values
+        that differ below the grid is what makes an ADD smaller (value iteration's
+        approximate sweeps, ``symbolic.iteration``).
+        """
+        s = float(2.0 ** k)
+        a = self * s
+        r = (a + _ROUND_MAGIC) - _ROUND_MAGIC
+        r = r - r.gt(a)
+        return r * (1.0 / s)
 
     # ---- boolean operations on 0/1 ADDs -------------------------------------------------
 

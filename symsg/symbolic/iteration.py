@@ -184,6 +184,8 @@ class Sweeps:
         # [[]]: a maximiser without choices still gets the minimiser's updates
         self.batches = (chain if mode == "chained" else flat) or [[]]
         self.batch_classes = [affine_classes(b) for b in self.batches]
+        #: None, or k: approximate sweeps on the grid 2**-k (set by :func:`value_iteration`)
+        self.grid: int | None = None
         self.min_classes = affine_classes(self.groups[1 - maxer])
 
     def _max(self, v, classes):
@@ -200,14 +202,22 @@ class Sweeps:
             return v
         return m.ite(self.region[1 - self.maxer], acc, v)
 
+    def _rounded(self, old, new):
+        """``new`` rounded down to the grid (if any), never below ``old``."""
+        return new if self.grid is None else old.max(new.round_down(self.grid))
+
     def __call__(self, v):
-        """One sweep (see the class docstring)."""
+        """One sweep (see the class docstring); with :attr:`grid` set, an approximate one:
+        its result rounded down to multiples of ``2**-grid``, and not below its start
+        (:func:`value_iteration`). Rounding after every batch instead made the ADDs no
+        smaller and iteration slower (pickplace-lost 4 x 7: 11.2 s against 5.8 s)."""
         if self.mode == "jacobi":
-            return self.ctx.m.ite(self.maybe,
-                                  bellman(self.ctx, v, self.guards, self.maxer, self.reward), v)
+            return self._rounded(v, self.ctx.m.ite(
+                self.maybe, bellman(self.ctx, v, self.guards, self.maxer, self.reward), v))
+        start = v
         for classes in self.batch_classes:
             v = self._min(self._max(v, classes))
-        return v
+        return self._rounded(start, v)
 
 
 SWEEPS = ("chained", "gauss-seidel", "jacobi")
@@ -218,11 +228,43 @@ SWEEPS = ("chained", "gauss-seidel", "jacobi")
 MAX_CHAIN_COST = 16
 
 
+#: approximate sweeps keep the grid at most 2**-GRID_BELOW_CHANGE times the last sweep's
+#: change (:func:`value_iteration`); and stop rounding once the grid is finer than 2**-GRID_MAX
+GRID_BELOW_CHANGE = 7
+GRID_MAX = 60
+
+
+def _refine_grid(ctx, sweep: Sweeps, old, new) -> None:
+    """Set ``sweep.grid`` to the coarsest ``k`` (never coarser than before) with
+    ``2**-k <= 2**-GRID_BELOW_CHANGE * max |new - old|``."""
+    change = (new - old).max(old - new)
+    k = GRID_BELOW_CHANGE if sweep.grid is None else sweep.grid
+    while k <= GRID_MAX and change.gt(2.0 ** (GRID_BELOW_CHANGE - k)) == ctx.enc.zero:
+        k += 1
+    sweep.grid = k if k <= GRID_MAX else None
+
+
 def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, eps: float,
-                    max_iterations: int, log_every: int = 50, sweeps: "str | Sweeps" = "chained"):
+                    max_iterations: int, log_every: int = 50, sweeps: "str | Sweeps" = "chained",
+                    approximate: bool = True):
     """Iterate ``v := sweep(v)`` on ``maybe`` until successive iterates differ by < eps
     (:class:`Sweeps`, or a mode name; ``v`` must be a sub-fixpoint, as every caller's
-    start is)."""
+    start is).
+
+    ``approximate``: after the first sweep, sweeps round values down to a grid
+    ``2**-k`` at most 1/128 of the last sweep's largest change, refined as the changes
+    shrink (:attr:`Sweeps.grid`; in the spirit of APRICODD, St-Aubin, Hoey and Boutilier,
+    NIPS 2000, which merges an ADD's leaves within a tolerance, but rounding down: an
+    iterate stays below the least fixpoint, because every update is at most ``B`` of
+    values below it, and ascends, because each update keeps the larger of old and new).
+    While the values still move by 1e-2, digits at 1e-12 only tell apart states whose
+    values will be equal, and they make the ADD large: on pickplace-lost 5 x 8 (IR) the
+    value ADD peaked at 7.3e4 nodes (converged: 9.2e3) and the solve took 51 s;
+    approximate, the peak is 8.5e3 nodes and the solve 25 s, in as many sweeps (46),
+    the value 4e-7 lower (both iterates are below the value). The grid stays below
+    2**-7 times the last change, so the stopping rule (a change below eps) is decided
+    by the values, not by the rounding. Rounding is done once per sweep (:class:`Sweeps`).
+    """
     sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, maybe, guards, maxer,
                                                              reward, sweeps)
     it = 0
@@ -236,6 +278,8 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
                      time.perf_counter() - t0)
         if new.equal_sup_norm(v, eps):
             return new, it, True
+        if approximate:
+            _refine_grid(ctx, sweep, v, new)
         v = new
     return v, it, False
 
