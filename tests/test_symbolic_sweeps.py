@@ -104,6 +104,11 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
     assert peak_approx < peak_exact / 1.5          # measured: 2296 -> 1196 nodes
     assert n_approx <= n_exact + 5
     assert grid is not None and 2.0 ** -grid < 1e-7
+    # Jacobi steps are never rounded (strategy checks, sound iteration)
+    jacobi = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, "jacobi")
+    iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-5, 100_000,
+                              sweeps=jacobi)
+    assert jacobi.grid is None
 
 
 def test_chained_sweeps_beat_jacobi_on_pickplace_lost():

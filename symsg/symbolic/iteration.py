@@ -263,7 +263,11 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     approximate, the peak is 8.5e3 nodes and the solve 25 s, in as many sweeps (46),
     the value 4e-7 lower (both iterates are below the value). The grid stays below
     2**-7 times the last change, so the stopping rule (a change below eps) is decided
-    by the values, not by the rounding. Rounding is done once per sweep (:class:`Sweeps`).
+    by the values, not by the rounding. Rounding is done once per sweep (:class:`Sweeps`),
+    and not for Jacobi steps (strategy checks, sound iteration): there a step is a tenth
+    of a sweep, and rounding every step doubled the time (PDDL pickplace-lost 3 x 11, the
+    strategy check: 27.2 s against 12.3 s, in as many steps; the rounding's intermediate
+    ADDs bring garbage collections, which empty CUDD's cache).
     """
     sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, maybe, guards, maxer,
                                                              reward, sweeps)
@@ -278,7 +282,7 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
                      time.perf_counter() - t0)
         if new.equal_sup_norm(v, eps):
             return new, it, True
-        if approximate:
+        if approximate and sweep.mode != "jacobi":
             _refine_grid(ctx, sweep, v, new)
         v = new
     return v, it, False
