@@ -91,6 +91,13 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
         sizes.append(new.node_count())
         return new
     monkeypatch.setattr(iteration.Sweeps, "__call__", traced)
+    # below the size threshold nothing is rounded: the same iterates as exact sweeps
+    exact = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
+                                      approximate=False)
+    small = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
+                                      approximate=True)
+    assert max(sizes) < iteration.ROUND_MIN_NODES and small[0] == exact[0]
+    monkeypatch.setattr(iteration, "ROUND_MIN_NODES", 0)      # round every value ADD
     out = {}
     for approximate in (False, True):
         sizes.clear()

@@ -203,8 +203,10 @@ class Sweeps:
         return m.ite(self.region[1 - self.maxer], acc, v)
 
     def _rounded(self, old, new):
-        """``new`` rounded down to the grid (if any), never below ``old``."""
-        return new if self.grid is None else old.max(new.round_down(self.grid))
+        """``new`` rounded down to the grid (if any) when it is large, never below ``old``."""
+        if self.grid is None or new.node_count() < ROUND_MIN_NODES:
+            return new
+        return old.max(new.round_down(self.grid))
 
     def __call__(self, v):
         """One sweep (see the class docstring); with :attr:`grid` set, an approximate one:
@@ -232,6 +234,8 @@ MAX_CHAIN_COST = 16
 #: change (:func:`value_iteration`); and stop rounding once the grid is finer than 2**-GRID_MAX
 GRID_BELOW_CHANGE = 7
 GRID_MAX = 60
+#: ... and round only value ADDs of at least this many nodes
+ROUND_MIN_NODES = 10_000
 
 
 def _refine_grid(ctx, sweep: Sweeps, old, new) -> None:
@@ -263,7 +267,11 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     approximate, the peak is 8.5e3 nodes and the solve 25 s, in as many sweeps (46),
     the value 4e-7 lower (both iterates are below the value). The grid stays below
     2**-7 times the last change, so the stopping rule (a change below eps) is decided
-    by the values, not by the rounding. Rounding is done once per sweep (:class:`Sweeps`),
+    by the values, not by the rounding. Only value ADDs of at least
+    :data:`ROUND_MIN_NODES` nodes are rounded: on small ones rounding costs more than it
+    saves (PDDL pickplace-lost 4 x 8: iteration 28.1 s rounding every sweep, 24.8 s
+    exact, 21.4 s with the threshold), and the tail of the iteration, where the ADD is
+    near its converged size, stays exact. Rounding is done once per sweep (:class:`Sweeps`),
     and not for Jacobi steps (strategy checks, sound iteration): there a step is a tenth
     of a sweep, and rounding every step doubled the time (PDDL pickplace-lost 3 x 11, the
     strategy check: 27.2 s against 12.3 s, in as many steps; the rounding's intermediate
