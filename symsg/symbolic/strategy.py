@@ -23,6 +23,7 @@ for large models keep the ADD (``add``) and query it with ``action``.
 from __future__ import annotations
 
 import logging
+import math
 from typing import Iterator
 
 from . import qualitative
@@ -94,7 +95,11 @@ def _optimal(ctx: Context, v, guards, maxer: int, reward: bool, tol: float):
         for p in (0, 1):
             if pair[p] is None:
                 continue
-            slack = best[p].max(1.0) * tol if reward else tol     # costs: relative
+            if reward:      # costs: relative; none where the best is infinite (inf - inf)
+                finite = best[p].lt(math.inf) & best[p].gt(-math.inf)
+                slack = m.ite(finite, best[p].max(1.0) * tol, m.const(0.0))
+            else:
+                slack = tol
             good = q.ge(best[p] - slack) if p == maxer else q.le(best[p] + slack)
             opt[(g.index, p)] = pair[p] & good
     return opt
