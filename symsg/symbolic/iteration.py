@@ -209,13 +209,13 @@ class Sweeps:
         return old.max(new.round_down(self.grid))
 
     def __call__(self, v):
-        """One sweep (see the class docstring); with :attr:`grid` set, an approximate one:
-        its result rounded down to multiples of ``2**-grid``, and not below its start
-        (:func:`value_iteration`). Rounding after every batch instead made the ADDs no
+        """One sweep (see the class docstring); with :attr:`grid` set (never for Jacobi
+        steps), an approximate one: its result rounded down to multiples of ``2**-grid``,
+        and not below its start (:func:`value_iteration`). Rounding after every batch instead made the ADDs no
         smaller and iteration slower (pickplace-lost 4 x 7: 11.2 s against 5.8 s)."""
         if self.mode == "jacobi":
-            return self._rounded(v, self.ctx.m.ite(
-                self.maybe, bellman(self.ctx, v, self.guards, self.maxer, self.reward), v))
+            return self.ctx.m.ite(self.maybe,
+                                  bellman(self.ctx, v, self.guards, self.maxer, self.reward), v)
         start = v
         for classes in self.batch_classes:
             v = self._min(self._max(v, classes))
