@@ -42,7 +42,7 @@ PATHS = {
 def close(a: float, b: float, tol: float = 1e-6) -> bool:
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= tol
+    return abs(a - b) <= tol * max(1.0, abs(b))   # relative above 1 (test_hybrid.close)
 
 
 def _ir(name: str, spec: str = "spec.ltlf"):

@@ -41,9 +41,13 @@ SETTINGS = dict(max_examples=25, deadline=None,
 
 
 def close(a: float, b: float, tol: float = 1e-6) -> bool:
+    """Within ``tol``, relative above 1: expected costs of 50 and more with a contraction
+    of 0.94 per step are within 1e-6 absolute only by chance under the plain stopping
+    rule (epsilon 1e-9 relative; a random rmin game with value 52: hybrid 1.1e-6 below,
+    explicit 2.5e-8)."""
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= tol
+    return abs(a - b) <= tol * max(1.0, abs(b))
 
 
 # ---------------------------------------------------------------- DD -> arrays
@@ -175,8 +179,7 @@ def test_examples_hybrid_equals_explicit(name, spec, objective):
         assert res.stats["maybe_states"] == ref.stats["maybe_states"]
     sound = hybrid.solve(game.ir, objective, sound=True)
     assert sound.lower - 1e-9 <= ref.value <= sound.upper + 1e-9 or close(sound.value, ref.value)
-    if not (objective == "rmax" and math.isinf(ref.value)):
-        check_strategy_attains(game.ir, res, objective, ref.value)
+    check_strategy_attains(game.ir, res, objective, ref.value)
 
 
 @pytest.mark.parametrize("name,spec", [pytest.param(n, s, id=f"{n}-{s}",
@@ -215,9 +218,6 @@ def test_random_games_hybrid_equals_explicit_and_symbolic(game, objective):
     assert close(res.value, ref.value), (res.value, ref.value)
     assert close(res.value, sym.value), (res.value, sym.value)
     assert {k: res.stats[k] for k in COUNTS} == {k: ref.stats[k] for k in COUNTS}
-    if objective == "rmax" and math.isinf(ref.value):
-        return  # known gap (test_symbolic): the robot's spoiling strategy outside the
-        #         human's Prob1 is not built, so its checked value may be finite
     check_strategy_attains(game, res, objective, ref.value)
     if "strategy_value" in res.stats:
         assert close(res.stats["strategy_value"], ref.value, 1e-5)

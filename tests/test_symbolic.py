@@ -127,11 +127,12 @@ def almost_sure(game, prod, target, player):
 ROLES = {"pmax": (0, 0, False), "pmin": (1, 1, False), "rmin": (1, 0, True), "rmax": (0, 1, True)}
 
 
-def values(game, prod, objective, fixed=None, iters=20000):
-    """Values of every product state; ``fixed``: {product state: action index} for the robot."""
+def values(game, prod, objective, fixed=None, iters=20000, player=0):
+    """Values of every product state; ``fixed``: {product state: action index} for
+    ``player`` (the robot by default)."""
     maxer, reacher, reward = ROLES[objective]
     if fixed is not None:
-        prod = {ps: [c for c in lst if owner(game, ps) != 0 or c[0] == fixed.get(ps, c[0])]
+        prod = {ps: [c for c in lst if owner(game, ps) != player or c[0] == fixed.get(ps, c[0])]
                 for ps, lst in prod.items()}
     target = {ps for ps in prod if ps[1] in game.automaton.accepting}
     attr = attractor(game, prod, target, reacher)
@@ -221,7 +222,7 @@ def games(draw, costs=st.integers(0, 3)):
 def close(a, b, tol=1e-6):
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= tol
+    return abs(a - b) <= tol * max(1.0, abs(b))   # relative above 1 (test_hybrid.close)
 
 
 SETTINGS = dict(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -242,13 +243,32 @@ def test_values_and_strategy_equal_brute_force(game, objective, order):
     expected = values(game, prod, objective)[p0]
     res = solve(game, objective, epsilon=1e-9, order=order)
     assert close(res.value, expected, 1e-6), (res.value, expected)
-    if objective == "rmax" and math.isinf(expected):
-        return  # known gap: the robot's spoiling strategy outside the human's Prob1 is not built
     # the robot's strategy attains the value against the best human reply
     fixed = {ps: _action_index(game, res, ps) for ps in prod if owner(game, ps) == 0}
     got = values(game, prod, objective, fixed=fixed)[p0]
     assert close(got, expected, 1e-6), (got, expected)
     assert close(res.stats["strategy_value"], expected, 1e-6)
+
+
+@settings(**SETTINGS)
+@given(games(), st.sampled_from(["rmin", "rmax"]), st.sampled_from(ORDERS))
+def test_spoiling_strategy_attains_infinity(game, objective, order):
+    """Outside the reacher's Prob1 every choice of the other player has Q-value +inf,
+    so values cannot pick its move; its strategy (the robot's for rmax, the human's
+    counter-strategy for rmin) is the spoiling one and makes the cost +inf at *every*
+    product state where the value is +inf, and keeps the value where it is finite."""
+    _, prod, p0 = brute(game)
+    expected = values(game, prod, objective)
+    res = solve(game, objective, epsilon=1e-9, order=order, check_strategy=False)
+    spoiler = ROLES[objective][0]
+    strat = res.strategy if spoiler == 0 else res.counter_strategy
+    fixed = {ps: _action_index(game, res, ps, strat) for ps in prod
+             if owner(game, ps) == spoiler}
+    got = values(game, prod, objective, fixed=fixed, player=spoiler)
+    for ps in prod:
+        if math.isinf(expected[ps]):
+            assert math.isinf(got[ps]), (ps, got[ps])
+    assert close(got[p0], expected[p0], 1e-6), (got[p0], expected[p0])
 
 
 @settings(**SETTINGS)
@@ -306,6 +326,37 @@ def test_free_self_loop_is_not_free():
         assert res.strategy.action((0, 0), 0) == "go"
 
 
+def test_spoiling_beats_a_cycle_of_infinite_choices():
+    """Rmax, robot alone: at s0, ``gamble`` accepts with 1/2 and otherwise goes to s1,
+    whose only move ``back`` returns to s0; ``stall`` goes to a deadlock that never
+    accepts. Every choice has Q-value +inf (v(s0) is +inf), but taking the first one
+    everywhere accepts almost surely, at expected cost 3: the robot must play the
+    spoiling choice ``stall``, and every engine's strategy must attain +inf."""
+    from symsg.symbolic import hybrid
+    variables = (ir.Variable("turn", ("robot", "human"), "turn"),
+                 ir.Variable("pos", ("s0", "s1", "t", "d"), "group"))
+    at = lambda k: ir.conj(ir.Eq(0, 0), ir.Eq(1, k))       # noqa: E731
+    go = lambda k: (ir.Assign(1, k),)                         # noqa: E731
+    acts = (ir.Action("gamble", 0, at(0), (ir.Outcome(0.5, go(2)), ir.Outcome(0.5, go(1))),
+                      cost=1.0, schema="gamble"),
+            ir.Action("stall", 0, at(0), (ir.Outcome(1.0, go(3)),), cost=1.0, schema="stall"),
+            ir.Action("back", 0, at(1), (ir.Outcome(1.0, go(0)),), cost=1.0, schema="back"))
+    aut = ir.Automaton(2, 0, frozenset({1}), ((0, 1, ir.Eq(1, 2)), (0, 0, ir.Not(ir.Eq(1, 2))),
+                                              (1, 1, ir.TRUE)))
+    game = ir.Game(variables, (0, 0), 0, acts, aut)
+    _, prod, p0 = brute(game)
+    first = {ps: min(k for k, _, _ in prod[ps]) for ps in prod}
+    assert values(game, prod, "rmax", fixed=first)[p0] == pytest.approx(3.0)
+    for solver in (solve, explicit_solve, hybrid.solve):
+        res = solver(game, "rmax")
+        assert math.isinf(res.value)
+        assert res.strategy.action((0, 0), 0) == "stall", res.engine
+        fixed = {ps: _action_index(game, res, ps) for ps in prod if owner(game, ps) == 0}
+        assert math.isinf(values(game, prod, "rmax", fixed=fixed)[p0]), res.engine
+    res = solve(game, "rmax")
+    assert math.isinf(res.stats["strategy_value"])
+
+
 @settings(**SETTINGS)
 @given(games())
 def test_split_conditional_effects_equal_their_relation(game):
@@ -336,8 +387,8 @@ def test_split_conditional_effects_equal_their_relation(game):
     assert transitions.compile_cases(ctx) == 0      # idempotent: nothing left to split
 
 
-def _action_index(game, res, ps):
-    name = res.strategy.action(ps[0], ps[1])
+def _action_index(game, res, ps, strategy=None):
+    name = (strategy or res.strategy).action(ps[0], ps[1])
     if name is None or name == "<deadlock>":
         return -1
     return [a.name for a in game.actions].index(name)

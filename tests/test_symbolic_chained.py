@@ -60,7 +60,7 @@ def _check(ctx, guards):
         assert y == z
         assert (y & ~a) == ctx.enc.zero
         # the choices recorded by Prob1's last inner fixpoint win almost surely on their own
-        y2, _, progress = qualitative.almost_sure_strategy(ctx, guards, player, target, start=a)
+        y2, _, progress, _ = qualitative.almost_sure_strategy(ctx, guards, player, target, start=a)
         assert y2 == y
         fixed = strategy.restricted_guards(ctx, guards, player, progress)
         assert qualitative.almost_sure_bfs(ctx, fixed, player, target) == y

@@ -14,7 +14,9 @@
   number being iterated (probability or cost).
 * Expected costs are iterated on the reacher's almost-sure region only, with
   the reacher's choices that leave it masked (the value is +inf elsewhere,
-  PRISM's convention). A play that never accepts costs +inf, so where that
+  PRISM's convention; there every choice has Q-value +inf, so the other
+  player's strategy is the spoiling one of ``qualitative.almost_sure_strategy``,
+  which misses the target with positive probability). A play that never accepts costs +inf, so where that
   region has zero-cost end components (``qualitative.zero_cost_end_components``)
   the least fixpoint is not the value and :func:`iterate_stage` iterates down
   from the cost of the reacher's proper (almost-sure) strategy instead, as the
@@ -136,6 +138,7 @@ class Stage:
     region_decided: object | None = None
     progress: object | None = None   # Prob1's almost-sure strategy on region_decided (probabilities)
     proper: object | None = None     # costs: the reacher's almost-sure strategy on fin (proper)
+    spoil: object | None = None      # costs: the other player's spoiling strategy outside fin
     zero_ec: object | None = None    # costs: states of zero-cost end components in maybe
     sweeps: dict = field(default_factory=dict)   # chained sweeps of Prob0 / Prob1
 
@@ -167,8 +170,8 @@ def stage(ctx: Context, guards, objective: str, times: dict, stages: dict) -> St
         st.v_decided = m.ite(target, 1.0, m.ite(attr, half, 0.0))
         st.region_decided = enc.zero
         return st
-    fin, sweeps1, progress = timed("prob1", qualitative.almost_sure_strategy, ctx, guards,
-                                   reacher, target, start=attr)
+    fin, sweeps1, progress, spoil = timed("prob1", qualitative.almost_sure_strategy, ctx,
+                                          guards, reacher, target, start=attr, spoil=reward)
     stages["prob1"] = fin.node_count()
     st.sweeps["prob1"] = sweeps1
     st.fin = fin
@@ -187,6 +190,7 @@ def stage(ctx: Context, guards, objective: str, times: dict, stages: dict) -> St
         return st
     st.v_decided = m.ite(fin, 0.0, m.const(math.inf))
     st.region_decided = enc.zero
+    st.spoil = spoil
     if not in_fin:
         st.decided = math.inf
         return st
@@ -231,6 +235,8 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
                    region=st.region_decided)
         if st.progress is not None:        # decided 1: Prob1's strategy is the progress one
             out["progress"] = st.progress
+        if st.spoil is not None:
+            out["spoil"] = st.spoil
         return out
     t0 = time.perf_counter()
     if sweeps is None:
@@ -241,7 +247,8 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     stages["value"] = lower.node_count()
     lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
     out.update(v=v, value=lo if not sound else 0.5 * (lo + up), lower=lo, upper=up,
-               iterations=it, certified=cert, region=st.region, guards=st.guards)
+               iterations=it, certified=cert, region=st.region, guards=st.guards,
+               spoil=st.spoil)
     if not sound:
         out["upper"] = lo
     return out
@@ -320,7 +327,7 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         choice = strategy.extract(ctx, a["v"], guards, a["maxer"], a["reacher"], a["reward"],
                                   a["target"], a["region"],
                                   tol=strategy_tolerance(a["reward"], epsilon),
-                                  progress=a.get("progress"))
+                                  progress=a.get("progress"), spoil=a.get("spoil"))
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
         times["strategy"] = time.perf_counter() - t0

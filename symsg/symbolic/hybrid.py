@@ -117,7 +117,7 @@ class Pipeline:
     def _symbolic_strategies(self, st: Stage, v, guards, region, progress=None, tol=1e-9):
         ctx = self.ctx
         choice = strategy.extract(ctx, v, guards, st.maxer, st.reacher, st.reward, st.target,
-                                  region, tol=tol, progress=progress)
+                                  region, tol=tol, progress=progress, spoil=st.spoil)
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
         return robot, human, choice

@@ -207,23 +207,45 @@ def attractor(ctx: Context, guards, player: int, target, within=None):
 
 def almost_sure(ctx: Context, guards, player: int, target, start=None):
     """``nu Y. mu X. T | (Y & APre(Y, X))``: almost-sure reachability of ``target``."""
-    y, it, _ = almost_sure_strategy(ctx, guards, player, target, start)
+    y, it, _, _ = almost_sure_strategy(ctx, guards, player, target, start)
     return y, it
 
 
-def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None):
+def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None, *,
+                         spoil: bool = False):
     """:func:`almost_sure` plus ``player``'s almost-sure attractor strategy.
 
-    Returns ``(y, inner sweeps, choice)``: ``choice`` (1 + group index) is what
+    Returns ``(y, inner sweeps, choice, spoiling)``: ``choice`` (1 + group index) is what
     the last inner fixpoint recorded, where ``X == Y`` or ``X`` is closed
     under it (:func:`_closed`, which saves the verifying inner fixpoint): on ``Y`` minus the
     target every recorded choice stays in ``Y`` and moves to an earlier-added
     state with positive probability, so following it reaches the target with
     probability 1 (the progress rule of ``strategy.py``).
+
+    With ``spoil``, ``spoiling`` is the opponent's strategy outside ``y`` (1 + group
+    index; None without): it misses the target with positive probability whatever
+    ``player`` does. ``start`` must then be the positive attractor of ``target`` (or
+    None, all reachable states). An opponent state removed at an outer iteration (in
+    ``Y``, not in its inner fixpoint ``X``) has a choice that is not good for
+    ``(Y, X)``, else the inner fixpoint would contain it: one with an outcome outside
+    ``Y`` or none in ``X``; the opponent states outside the attractor have one with no
+    outcome in it. :func:`spoiling_choices` takes the first such choice. Playing it,
+    the play either stays among the states removed with it, which never reach the
+    target, or falls with probability bounded away from 0 to states removed earlier,
+    and those outside the attractor never reach the target: the target is missed with
+    positive probability from every state outside ``y`` (the explicit engine's
+    ``qualitative.almost_sure`` builds the same strategy).
     """
     t0 = time.perf_counter()
     y = (ctx.reach if start is None else start) & ctx.reach
     t = target & ctx.reach
+    spoiling = None
+    if spoil:
+        spoiling = ctx.enc.zero
+        if start is not None:
+            uy = ctx.step.back(y)
+            spoiling = spoiling_choices(ctx, guards, player, ctx.reach, y,
+                                        lambda g: g.some(uy))
     outer = inner_total = 0
     while True:
         outer += 1
@@ -234,6 +256,10 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None):
                                 lambda g, u: stay[g.index] & g.some(u), record=True,
                                 phase="prob1")
         inner_total += it
+        if spoil and x != y:
+            ux = ctx.step.back(x)
+            spoiling = spoiling + spoiling_choices(
+                ctx, guards, player, y, x, lambda g: stay[g.index] & g.some(ux))
         if x == y:
             break
         y = x
@@ -241,7 +267,28 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None):
             break
     log.info("almost-sure (player %d): %d outer / %d inner sweeps, %d nodes, %.3f s",
              player, outer, inner_total, y.node_count(), time.perf_counter() - t0)
-    return y, inner_total, choice
+    return y, inner_total, choice, spoiling
+
+
+def spoiling_choices(ctx: Context, guards, player: int, y, x, good_of):
+    """On the opponent's states of ``y`` outside ``x``: 1 + the first group whose choice is
+    not good (``good_of(group)``: the 0/1 set where it is), 0 elsewhere."""
+    enc = ctx.enc
+    rem = (y & ctx.turn_is(1 - player)).and_not(x)
+    choice = enc.zero
+    for g in ctx.groups:
+        if rem == enc.zero:
+            break
+        gd = guards.get((g.index, 1 - player))
+        if gd is None:
+            continue
+        sel = (rem & gd).and_not(good_of(g))
+        if sel != enc.zero:
+            choice = choice + sel * float(g.index + 1)
+            rem = rem.and_not(sel)
+    if rem != enc.zero:     # cannot happen: a state with only good choices is in x
+        raise AssertionError("spoiling_choices: an opponent state without a bad choice")
+    return choice
 
 
 def _closed(ctx: Context, guards, player: int, x, target, choice) -> bool:

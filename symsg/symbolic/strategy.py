@@ -13,7 +13,9 @@ attractor of the target in the game restricted to optimal choices (an
 opponent state needs all its optimal choices to make progress), and a state
 of rank k takes an optimal choice with a successor of rank < k (inside Prob1
 this is the almost-sure attractor strategy). The other player takes the first
-optimal choice. :func:`evaluate` fixes a strategy and solves the remaining
+optimal choice, except where a cost is +inf for it (outside the reacher's
+Prob1): there it plays the spoiling strategy of the Prob1 fixpoint, which
+avoids the target with positive probability. :func:`evaluate` fixes a strategy and solves the remaining
 one-player game again, which is how tests and ``solve`` check it.
 
 ``SymbolicStrategy.items()`` enumerates the product states (small models);
@@ -124,12 +126,15 @@ def _first(ctx: Context, states, cond_of) -> object:
 
 
 def extract(ctx: Context, v, guards, maxer: int, reacher: int, reward: bool, target, region,
-            tol: float = 1e-9, progress=None):
+            tol: float = 1e-9, progress=None, spoil=None):
     """Choice ADDs for both players: the reacher's with the progress rule (module docstring).
 
     ``progress``, when given, is a progress choice ADD already computed on
     ``region`` (``qualitative.almost_sure_strategy`` where the value is 1):
-    the ranks are not computed again.
+    the ranks are not computed again. ``spoil`` (costs) is the other player's
+    spoiling choice ADD outside the reacher's almost-sure region, where every
+    choice has Q-value +inf and values cannot tell the one that avoids the
+    target (``qualitative.almost_sure_strategy``).
     """
     enc = ctx.enc
     opt = _optimal(ctx, v, guards, maxer, reward, tol)
@@ -144,6 +149,8 @@ def extract(ctx: Context, v, guards, maxer: int, reacher: int, reward: bool, tar
         _, ranks, choice[reacher] = qualitative.chained(
             ctx, opt, reacher, x, region & live, lambda g, u: g.some(u), record=True,
             phase="strategy")
+    if spoil is not None:
+        choice[1 - reacher] = choice[1 - reacher] + spoil * live
     # everything else: first optimal choice, else first allowed choice
     for p in (0, 1):
         todo = live & ctx.turn_is(p) & ~choice[p].nonzero()
