@@ -1,5 +1,7 @@
-"""Merging groups with disjoint guards (``transitions.merge_exclusive``) changes nothing
-observable: counts, qualitative sets and values are those of the unmerged groups.
+"""Merging groups with disjoint guards (``transitions.merge_exclusive``) and absorbing
+actions that leave a variable unchanged into the groups that set it
+(``transitions.absorb_unchanged``) change nothing observable: counts, qualitative sets
+and values are those of one group per distinct effect (``merge=False``).
 
 Random games rarely have two groups of one shape with disjoint guards, so the
 property is also checked on pick-and-place, where ``place o at l`` for every l
@@ -9,12 +11,14 @@ compared state by state with its members' on random sets.
 
 from __future__ import annotations
 
+import dataclasses
 import random
 import sys
 from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -23,6 +27,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 from scaling import pickplace_game  # noqa: E402
 from test_symbolic import SETTINGS, games  # noqa: E402
 
+from symsg.model import ir  # noqa: E402
 from symsg.symbolic import engine, qualitative, reach  # noqa: E402
 from symsg.symbolic.transitions import build_groups  # noqa: E402
 
@@ -63,6 +68,44 @@ def test_merging_changes_nothing_on_random_games(game):
     merged, plain = _summary(game, True), _summary(game, False)
     assert merged["groups"] <= plain["groups"]
     _same(merged, plain)
+
+
+@st.composite
+def games_with_a_noop(draw):
+    """A random game plus PDDL's wait/move pattern built from one of its actions ``a`` and a
+    variable ``x``: "set_c" (``a`` with ``x := c`` in every outcome, enabled where ``x !=
+    c``) for every value c, and "stay" (``a`` without its assignments to ``x``), which
+    absorb_unchanged moves into the "set_c" groups."""
+    game = draw(games())
+    candidates = [v for v in range(len(game.variables))
+                  if v != game.turn_var and game.variables[v].size > 1]
+    if not game.actions or not candidates:
+        return game, None
+    a = draw(st.sampled_from(game.actions))
+    x = draw(st.sampled_from(candidates))
+    base = tuple(ir.Outcome(o.prob, tuple(s for s in o.assigns if s.var != x))
+                 for o in a.outcomes)
+    extra = [ir.Action("stay", a.player, a.guard, base, cost=a.cost, schema="stay")]
+    for c in range(game.variables[x].size):
+        outs = tuple(ir.Outcome(o.prob, o.assigns + (ir.Assign(x, c),)) for o in base)
+        extra.append(ir.Action(f"set{c}", a.player, ir.conj(a.guard, ir.Not(ir.Eq(x, c))),
+                               outs, cost=a.cost, schema="set"))
+    game = dataclasses.replace(game, actions=game.actions + tuple(extra))
+    return game, len(game.actions) - len(extra)
+
+
+@settings(**{**SETTINGS, "max_examples": 30})
+@given(games_with_a_noop())
+def test_absorbing_noops_changes_nothing_on_random_games(case):
+    game, stay = case
+    merged, plain = _summary(game, True), _summary(game, False)
+    _same(merged, plain)
+    if stay is not None:
+        ctx, _ = engine.build(game)
+        parts = [(i, c) for g in ctx.groups for i, c in g.parts if i == stay]
+        # absorbed (no group of its own, a part in several) unless its guard is empty
+        if ctx.enc.expr(game.actions[stay].guard) != ctx.enc.zero:
+            assert parts and all(c != ir.TRUE for _, c in parts)
 
 
 @pytest.mark.parametrize("scenario", ["1to1", "prob", "lost"])

@@ -233,6 +233,10 @@ class Group:
     deadlock: bool = False
     first_action: object = None       # ADD: 1 + index of the lowest enabled action (0: none)
     _distinct: object = field(default=None, repr=False)
+    #: (action index, condition) per member: the action belongs to the group where its guard
+    #: and the condition hold (``ir.TRUE``, or ``x = c`` for an action absorbed by
+    #: :func:`absorb_unchanged`); filled by :func:`build_groups`
+    parts: list = field(default_factory=list)
 
     def some(self, u):
         """States where some outcome's successor is in the 0/1 set ``u`` (ignores the guard)."""
@@ -340,12 +344,14 @@ def merge_exclusive(enc: Encoding, game: ir.Game, groups: list[Group]) -> list[G
         outs = []
         sorted_outs = [sorted(g.outcomes, key=lambda pe: (pe[0], pe[1].vars, repr(pe[1].assigns)))
                        for g in members]
-        conds = [ir.disj(*[game.actions[i].guard for i in g.actions]) for g in members]
+        conds = [ir.disj(*[ir.conj(game.actions[i].guard, c) for i, c in g.parts])
+                 for g in members]
         for k in range(len(sorted_outs[0])):
             p = sorted_outs[0][k][0]
             outs.append((p, _merged_effect(enc, [(c, m.guard, so[k][1]) for c, m, so
                                                  in zip(conds, members, sorted_outs)])))
-        g = Group(len(out), sorted(i for m in members for i in m.actions), outs, members[0].cost)
+        g = Group(len(out), sorted({i for m in members for i in m.actions}), outs,
+                  members[0].cost, parts=[pc for m in members for pc in m.parts])
         g.guard = enc.zero
         g.enabled_count = enc.zero
         g.first_action = enc.zero
@@ -357,33 +363,102 @@ def merge_exclusive(enc: Encoding, game: ir.Game, groups: list[Group]) -> list[G
     return out
 
 
+def _distribution(game: ir.Game, outcomes) -> tuple:
+    """An action's outcome distribution as a hashable key (outcomes to the same successor
+    function merged)."""
+    merged: dict = {}
+    for prob, key in outcomes:
+        merged[key] = merged.get(key, 0.0) + prob
+    return tuple(sorted(merged.items(), key=lambda kv: repr(kv[0])))
+
+
+def absorb_unchanged(enc: Encoding, game: ir.Game, keyed: dict) -> int:
+    """Move actions that leave a variable unchanged into the groups that set it, value by value.
+
+    ``keyed``: (distribution, cost) -> [(action index, ir.TRUE)], updated in place.
+    An action that does not change ``x`` in some outcome does, where ``x = c``,
+    exactly what it would do with ``x := c`` added to those outcomes. If for every
+    value ``c`` its guard allows, that distribution is another group's, the action
+    joins those groups, each where ``x = c``, and has no group of its own. PDDL's
+    "wait" (enabled everywhere) next to "move ?from ?to" with ``?from != ?to``, and
+    "the human stays" next to "the human moves": as its own group the no-op's
+    Q-value is the whole value function, and the maximum over "move to l for l !=
+    here" and "stay" depends on where the agent is, whereas over "move to l (here
+    included)" it does not. Pick-and-place-lost 4 x 8 from PDDL: value iteration
+    26-33 s before, the IR replica's 11-14 s (whose moves include the current
+    location) after. Only unconditional assignments count: an outcome with a
+    conditional assignment to ``x`` keeps the action out for ``x``. Returns how
+    many actions were absorbed.
+    """
+    norm = [[(o.prob, normalise_outcome(game, o)) for o in a.outcomes] for a in game.actions]
+    sizes = [v.size for v in game.variables]
+    absorbed = 0
+    for idx, a in enumerate(game.actions):
+        outs = norm[idx]
+        own = (_distribution(game, outs), float(a.cost))
+        guard = None
+        for x in range(len(game.variables)):
+            if x == game.turn_var or sizes[x] <= 1:
+                continue
+            entries = [dict(key).get(x) for _, key in outs]
+            if all(e is not None for e in entries) or \
+                    any(e is not None and (len(e) != 1 or e[0][0] != ir.TRUE) for e in entries):
+                continue
+            if guard is None:
+                guard = enc.expr(a.guard)
+            targets = []
+            for c in range(sizes[x]):
+                if (guard & enc.eq(x, c)) == enc.zero:
+                    continue
+                aug = [(p, key if dict(key).get(x) is not None
+                        else tuple(sorted(key + ((x, ((ir.TRUE, c),)),))))
+                       for p, key in outs]
+                k = (_distribution(game, aug), float(a.cost))
+                if k == own or k not in keyed:
+                    targets = None
+                    break
+                targets.append((k, c))
+            if not targets:
+                continue
+            keyed[own] = [(i, cond) for i, cond in keyed[own] if i != idx]
+            if not keyed[own]:
+                del keyed[own]
+            for k, c in targets:
+                keyed[k].append((idx, ir.Eq(x, c)))
+            absorbed += 1
+            break
+    return absorbed
+
+
 def build_groups(enc: Encoding, game: ir.Game, merge: bool = True) -> list[Group]:
-    """Group the game's actions by (outcome distribution, cost), merge disjoint groups of one
-    shape (:func:`merge_exclusive`); add the deadlock group last."""
+    """Group the game's actions by (outcome distribution, cost) (:func:`absorb_unchanged`
+    first), merge disjoint groups of one shape (:func:`merge_exclusive`); add the
+    deadlock group last."""
     keyed: dict = {}
     for idx, a in enumerate(game.actions):
-        merged: dict = {}
-        for o in a.outcomes:
-            key = normalise_outcome(game, o)
-            merged[key] = merged.get(key, 0.0) + o.prob
-        dist = tuple(sorted(merged.items(), key=lambda kv: repr(kv[0])))
-        keyed.setdefault((dist, float(a.cost)), []).append(idx)
+        dist = _distribution(game, [(o.prob, normalise_outcome(game, o)) for o in a.outcomes])
+        keyed.setdefault((dist, float(a.cost)), []).append((idx, ir.TRUE))
+    absorbed = absorb_unchanged(enc, game, keyed) if merge else 0
     groups: list[Group] = []
     any_guard = enc.zero
-    for (dist, cost), members in keyed.items():
+    for (dist, cost), parts in keyed.items():
+        parts = sorted(parts, key=lambda ic: ic[0])
         outs = [(p, Effect(enc, eff)) for eff, p in dist]
-        g = Group(len(groups), members, outs, cost)
+        g = Group(len(groups), sorted({i for i, _ in parts}), outs, cost, parts=parts)
         guard = enc.zero
         count = enc.zero
         first = enc.zero
-        for idx in reversed(members):
-            ga = enc.expr(game.actions[idx].guard)
+        for idx, cond in reversed(parts):
+            ga = enc.expr(ir.conj(game.actions[idx].guard, cond))
             guard = guard | ga
             count = count + ga
             first = enc.m.ite(ga, enc.m.const(float(idx + 1)), first)
         g.guard, g.enabled_count, g.first_action = guard, count, first
         any_guard = any_guard | guard
         groups.append(g)
+    if absorbed:
+        log.info("transitions: %d actions that leave a variable unchanged absorbed into the "
+                 "groups that set it", absorbed)
     n_plain = len(groups)
     if merge:
         groups = merge_exclusive(enc, game, groups)
