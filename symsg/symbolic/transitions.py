@@ -6,7 +6,11 @@ one :class:`Group` whose guard is the union of their guards: wherever two such
 actions are both enabled they have the same successors, so every max/min over
 choices (and every exists/forall over choices in the qualitative fixpoints)
 is the same over groups as over actions. Counting still distinguishes the
-actions: a group keeps the number of its actions enabled in each state.
+actions: a group keeps the number of its actions enabled in each state. An
+action that leaves a variable unchanged may belong to several groups, each
+where the variable has one value (:func:`absorb_unchanged`: "wait" is "move
+to here"), and groups with disjoint guards and one shape are merged into one
+(:func:`merge_exclusive`).
 
 Each outcome is an :class:`Effect`. An effect whose assignments are all
 unconditional is applied backwards as a cofactor (``V(s[x := v]) =
