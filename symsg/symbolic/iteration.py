@@ -125,7 +125,7 @@ class Sweeps:
     A sweep applies the maximiser's groups batch by batch, as the chained
     qualitative fixpoints do (``qualitative._batches``: reverse group order,
     batched by the variables they change, the widest batch -- the moves --
-    after every other batch), each as a running maximum ``v := max(v, Q_b)``
+    first and after every other batch), each as a running maximum ``v := max(v, Q_b)``
     on the maximiser's maybe states, and after every batch updates the
     minimiser's maybe states in full (``min`` over all its choices: a
     minimum cannot be taken piecewise from below). One sweep then follows a
@@ -173,7 +173,11 @@ class Sweeps:
         connectors, others = split_connectors(
             batches_by_shape(self.groups[maxer], lambda it: it[0]))
         flat = [self.groups[maxer]]
-        chain = interleave(others, connectors)
+        # the connectors also open the sweep, so that moves come before and after every
+        # other batch (pickplace-lost 5 x 8 from PDDL: 46 -> 41 sweeps, 39.9 -> 33.6 s;
+        # its IR replica 53 -> 46 sweeps, 33.7 -> 34.0 s; 4 x 8: 10.5 -> 8.4 s and
+        # 11.1 -> 10.9 s)
+        chain = connectors + interleave(others, connectors) if connectors else others
         if mode == "chained":
             n_min = len(self.groups[1 - maxer])
             cost = sum(len(b) + n_min for b in chain) / max(1, len(flat[0]) + n_min)
