@@ -239,7 +239,7 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None, 
     t0 = time.perf_counter()
     y = (ctx.reach if start is None else start) & ctx.reach
     t = target & ctx.reach
-    spoiling = None
+    spoiling = uy = None      # uy: step.back(y) when already computed for the spoiling
     if spoil:
         spoiling = ctx.enc.zero
         if start is not None:
@@ -249,20 +249,21 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None, 
     outer = inner_total = 0
     while True:
         outer += 1
-        uy = ctx.step.back(y)
+        uy = ctx.step.back(y) if uy is None else uy
         stay = {g.index: g.all(uy) for g in ctx.groups
                 if (g.index, 0) in guards or (g.index, 1) in guards}
         x, it, choice = chained(ctx, guards, player, t, y,
                                 lambda g, u: stay[g.index] & g.some(u), record=True,
                                 phase="prob1")
         inner_total += it
+        ux = None
         if spoil and x != y:
             ux = ctx.step.back(x)
             spoiling = spoiling + spoiling_choices(
                 ctx, guards, player, y, x, lambda g: stay[g.index] & g.some(ux))
         if x == y:
             break
-        y = x
+        y, uy = x, ux
         if _closed(ctx, guards, player, x, t, choice):
             break
     log.info("almost-sure (player %d): %d outer / %d inner sweeps, %d nodes, %.3f s",

@@ -367,19 +367,20 @@ def merge_exclusive(enc: Encoding, game: ir.Game, groups: list[Group]) -> list[G
     return out
 
 
-def _distribution(game: ir.Game, outcomes) -> tuple:
-    """An action's outcome distribution as a hashable key (outcomes to the same successor
-    function merged)."""
+def _distribution(outcomes) -> tuple:
+    """An action's outcome distribution, ``(prob, normalise_outcome(...))`` pairs, as a
+    hashable key (outcomes to the same successor function merged)."""
     merged: dict = {}
     for prob, key in outcomes:
         merged[key] = merged.get(key, 0.0) + prob
     return tuple(sorted(merged.items(), key=lambda kv: repr(kv[0])))
 
 
-def absorb_unchanged(enc: Encoding, game: ir.Game, keyed: dict) -> int:
+def absorb_unchanged(enc: Encoding, game: ir.Game, norm: list, keyed: dict) -> int:
     """Move actions that leave a variable unchanged into the groups that set it, value by value.
 
-    ``keyed``: (distribution, cost) -> [(action index, ir.TRUE)], updated in place.
+    ``norm``: per action, its ``(prob, normalise_outcome(...))`` pairs; ``keyed``:
+    (distribution, cost) -> [(action index, ir.TRUE)], updated in place.
     An action that does not change ``x`` in some outcome does, where ``x = c``,
     exactly what it would do with ``x := c`` added to those outcomes. If for every
     value ``c`` its guard allows, that distribution is another group's, the action
@@ -389,17 +390,16 @@ def absorb_unchanged(enc: Encoding, game: ir.Game, keyed: dict) -> int:
     Q-value is the whole value function, and the maximum over "move to l for l !=
     here" and "stay" depends on where the agent is, whereas over "move to l (here
     included)" it does not. Pick-and-place-lost 4 x 8 from PDDL: value iteration
-    26-33 s before, the IR replica's 11-14 s (whose moves include the current
-    location) after. Only unconditional assignments count: an outcome with a
+    26-33 s before, 13.4 s after (its IR replica, whose moves include the current
+    location: 11-14 s). Only unconditional assignments count: an outcome with a
     conditional assignment to ``x`` keeps the action out for ``x``. Returns how
     many actions were absorbed.
     """
-    norm = [[(o.prob, normalise_outcome(game, o)) for o in a.outcomes] for a in game.actions]
     sizes = [v.size for v in game.variables]
     absorbed = 0
     for idx, a in enumerate(game.actions):
         outs = norm[idx]
-        own = (_distribution(game, outs), float(a.cost))
+        own = (_distribution(outs), float(a.cost))
         guard = None
         for x in range(len(game.variables)):
             if x == game.turn_var or sizes[x] <= 1:
@@ -417,7 +417,7 @@ def absorb_unchanged(enc: Encoding, game: ir.Game, keyed: dict) -> int:
                 aug = [(p, key if dict(key).get(x) is not None
                         else tuple(sorted(key + ((x, ((ir.TRUE, c),)),))))
                        for p, key in outs]
-                k = (_distribution(game, aug), float(a.cost))
+                k = (_distribution(aug), float(a.cost))
                 if k == own or k not in keyed:
                     targets = None
                     break
@@ -438,11 +438,11 @@ def build_groups(enc: Encoding, game: ir.Game, merge: bool = True) -> list[Group
     """Group the game's actions by (outcome distribution, cost) (:func:`absorb_unchanged`
     first), merge disjoint groups of one shape (:func:`merge_exclusive`); add the
     deadlock group last."""
+    norm = [[(o.prob, normalise_outcome(game, o)) for o in a.outcomes] for a in game.actions]
     keyed: dict = {}
     for idx, a in enumerate(game.actions):
-        dist = _distribution(game, [(o.prob, normalise_outcome(game, o)) for o in a.outcomes])
-        keyed.setdefault((dist, float(a.cost)), []).append((idx, ir.TRUE))
-    absorbed = absorb_unchanged(enc, game, keyed) if merge else 0
+        keyed.setdefault((_distribution(norm[idx]), float(a.cost)), []).append((idx, ir.TRUE))
+    absorbed = absorb_unchanged(enc, game, norm, keyed) if merge else 0
     groups: list[Group] = []
     any_guard = enc.zero
     for (dist, cost), parts in keyed.items():
