@@ -256,7 +256,7 @@ def test_spoiling_strategy_attains_infinity(game, objective, order):
     """Outside the reacher's Prob1 every choice of the other player has Q-value +inf,
     so values cannot pick its move; its strategy (the robot's for rmax, the human's
     counter-strategy for rmin) is the spoiling one and makes the cost +inf at *every*
-    product state where the value is +inf, and keeps the value where it is finite."""
+    product state where the value is +inf, and keeps the initial state's value."""
     _, prod, p0 = brute(game)
     expected = values(game, prod, objective)
     res = solve(game, objective, epsilon=1e-9, order=order, check_strategy=False)
