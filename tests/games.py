@@ -71,8 +71,10 @@ def _expr(draw, sizes, depth=0):
 
 @st.composite
 def ir_games(draw, max_vars: int = 2, max_domain: int = 3, max_actions: int = 6,
-             max_q: int = 3):
-    """Random small games: both players have actions, the automaton starts non-accepting."""
+             max_q: int = 3, min_cost: int = 1):
+    """Random small games: both players have actions, the automaton starts non-accepting.
+
+    Action costs are drawn from ``min_cost .. 3``: ``min_cost=0`` gives zero-cost cycles."""
     nv = draw(st.integers(1, max_vars))
     sizes = [2] + [draw(st.integers(2, max_domain)) for _ in range(nv)]
     dead = nv + 1                 # a flag some outcomes raise: play stops (a deadlock)
@@ -103,7 +105,7 @@ def ir_games(draw, max_vars: int = 2, max_domain: int = 3, max_actions: int = 6,
                 assigns.append(ir.Assign(dead, 1))
             outs.append(ir.Outcome(p, tuple(assigns)))
         actions.append(ir.Action(f"a{k}", player, guard, tuple(outs),
-                                 float(draw(st.integers(1, 3)))))
+                                 float(draw(st.integers(min_cost, 3)))))
     nq = draw(st.integers(2, max(2, max_q)))
     trap = nq - 1 if nq > 2 and draw(st.booleans()) else None   # a rejecting sink (G !bad)
     trans = []

@@ -39,7 +39,7 @@ import numpy as np
 from symsg.dd import arrays
 from symsg.errors import MemoryLimit, ModelError, ResourceLimit
 from symsg.explicit.iteration import (cost_iteration, interval_iteration, sub_game,
-                                      value_iteration)
+                                      value_iteration, zero_cost_end_components)
 from symsg.explicit.qualitative import GraphIndex
 from symsg.explicit.statespace import compile_outcome, compile_expr, decode, expand
 from symsg.explicit.strategy import extract as explicit_extract
@@ -186,7 +186,7 @@ class Pipeline:
         t0 = time.perf_counter()
         lower, upper, it, cert, follow = sym_engine.iterate_stage(
             ctx, st, v, epsilon=epsilon, sound=sound, max_iterations=max_iterations - done,
-            sweeps="jacobi" if sound else "chained")
+            sweeps="chained")
         self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
         self.stages["value"] = lower.node_count()
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
@@ -580,39 +580,31 @@ def solve_local(g: LocalGraph, st: Stage, *, epsilon: float, sound: bool,
             res = value_iteration(sub, lower, epsilon=epsilon, relative=False,
                                   max_iterations=max_iterations, deadline=deadline, init=init)
     else:
+        # as the explicit engine: two-sided iteration down from the cost of a proper
+        # strategy (the almost-sure attractor's witnesses of the local game, whose target
+        # is the accepting sink), the lower bound raised on zero-cost end components
+        from symsg.explicit.qualitative import prob1
+
         x = np.zeros(g.num_states)
         x[g.bad] = np.inf
+        if x_start is not None:
+            x[:n] = np.maximum(x_start, 0.0)   # below the least fixpoint, so below the value
         sub = sub_game(g, maybe, st.maxer, g.cost)
         zero_ec = _zero_cost_ecs(g, sub)
-        if zero_ec is not None and (zero_ec >= 0).any():
-            # as the explicit engine: iterate down from a proper strategy (the almost-sure
-            # attractor's witnesses of the local game, whose target is the accepting sink)
-            from symsg.explicit.iteration import proper_cost_iteration
-            from symsg.explicit.qualitative import prob1
-
-            _, att = prob1(GraphIndex(g), g.target, st.reacher)
-            mine = ~sub.is_max
-            proper = np.full(sub.size, -1, dtype=np.int64)
-            proper[mine] = np.searchsorted(sub.choices, att.witness[sub.states[mine]])
-            res = proper_cost_iteration(g, sub, x, proper, epsilon=epsilon, sound=sound,
-                                        max_iterations=max_iterations, deadline=deadline,
-                                        init=init)
-        else:
-            if x_start is not None:
-                x[:n] = np.maximum(x_start, 0.0)
-            res = cost_iteration(sub, x, epsilon=epsilon, sound=sound,
-                                 max_iterations=max_iterations, deadline=deadline, init=init)
+        _, att = prob1(GraphIndex(g), g.target, st.reacher)
+        mine = ~sub.is_max
+        proper = np.full(sub.size, -1, dtype=np.int64)
+        proper[mine] = np.searchsorted(sub.choices, att.witness[sub.states[mine]])
+        res = cost_iteration(sub, x, epsilon=epsilon, sound=sound,
+                             max_iterations=max_iterations, deadline=deadline, init=init,
+                             graph=g, proper=proper,
+                             zero_cost_ecs=zero_ec is not None and bool((zero_ec >= 0).any()))
     return LocalSolution(res.lower, res.upper, res.iterations, bool(res.certified))
 
 
 def _zero_cost_ecs(g: LocalGraph, sub) -> np.ndarray | None:
-    """End components of zero-cost choices among the maybe states, when the explicit engine
-    provides their analysis (None otherwise, or when no choice is free)."""
+    """End components of zero-cost choices among the maybe states (None: no choice is free)."""
     if not (sub.cost == 0).any():
-        return None
-    try:
-        from symsg.explicit.iteration import zero_cost_end_components
-    except ImportError:  # pragma: no cover - older explicit engine
         return None
     return zero_cost_end_components(g, sub)
 
