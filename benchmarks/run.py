@@ -5,7 +5,7 @@ Usage::
     python benchmarks/run.py pickplace --quick                 # the paper's sizes, minutes
     python benchmarks/run.py pickplace --sizes 3x7,5x9 --scenarios 1to1,prob \
         --engines symbolic,explicit --timeout 600 --memory 8G --repeat 3
-    python benchmarks/run.py pickplace-lost --sizes 3x7,3x9 --lost 0.02 --sound
+    python benchmarks/run.py pickplace-lost --sizes 3x7,3x9 --lost 0.02
     python benchmarks/run.py deadlock ; python benchmarks/run.py tictactoe
     python benchmarks/run.py arch                              # the shipped example
     python benchmarks/run.py pickplace --prism /opt/prism-games/bin/prism   # optional peer
@@ -402,7 +402,11 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--engines", default="symbolic,explicit")
     ap.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
                     help="passed to symsg solve (default: the family's tasks)")
-    ap.add_argument("--sound", action="store_true", help="symsg solve --sound (two-sided bounds)")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--sound", action="store_true",
+                      help="certified bounds: symsg solve's default (kept for scripts)")
+    mode.add_argument("--unsound", action="store_true",
+                      help="symsg solve --unsound (plain value iteration, not certified)")
     ap.add_argument("--epsilon", type=float, help="symsg solve --epsilon")
     ap.add_argument("--timeout", type=float, default=600, help="seconds per run (default 600)")
     ap.add_argument("--memory", default="8G", help="address-space limit per run (default 8G)")
@@ -435,11 +439,11 @@ def main(argv=None) -> int:
     memory = parse_size(args.memory) if args.memory else None
     tasks = family_tasks(family, args.objective)
     extra = args.extra.split()
-    if args.sound:
-        extra.append("--sound")
+    if args.unsound:
+        extra.append("--unsound")
     if args.epsilon is not None:
         extra += ["--epsilon", repr(args.epsilon)]
-    mode = "sound" if args.sound else "plain"
+    mode = "plain" if args.unsound else "sound"
     if args.epsilon is not None:
         mode += f"-eps{args.epsilon:g}"
     want_first = args.first_move or family in ("tictactoe", "arch")

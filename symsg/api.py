@@ -6,7 +6,7 @@ stage logged with its size and time::
     import symsg
     problem = symsg.load("examples/arch/problem.pddl", "examples/arch/spec.ltlf")
     game = problem.build(engine="symbolic")
-    result = game.solve("pmax", sound=True)
+    result = game.solve("pmax")            # certified: result.bounds contains the value
     print(result.value, result.bounds)
     result.strategy.action(state, q)
 
@@ -24,9 +24,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from symsg.errors import InputError
+from symsg.errors import InputError, IterationLimit
 from symsg.model import ir
-from symsg.model.solution import Result, check_objective
+from symsg.model.solution import DEFAULT_MAX_ITERATIONS, Result, check_objective, check_solve_options
 
 log = logging.getLogger(__name__)
 
@@ -128,16 +128,31 @@ class Game:
         stats.setdefault("time_s", {}).update(self.time_s)
         return stats
 
-    def solve(self, objective: str | None = None, *, epsilon: float = 1e-6, sound: bool = False,
-              timeout: float | None = None, max_memory: int | None = None) -> Result:
-        """Solve for the initial state; ``objective`` defaults to the problem's (pmax or rmin)."""
+    def solve(self, objective: str | None = None, *, epsilon: float = 1e-6, sound: bool = True,
+              timeout: float | None = None, max_memory: int | None = None,
+              max_iterations: int = DEFAULT_MAX_ITERATIONS) -> Result:
+        """Solve for the initial state; ``objective`` defaults to the problem's (pmax or rmin).
+
+        Sound by default: the result's ``[lower, upper]`` is proven to contain the value,
+        ``upper - lower <= epsilon`` (relative above 1 for costs). When sound iteration
+        does not get there within ``max_iterations``, :class:`~symsg.errors.IterationLimit`
+        carries the bounds reached. ``sound=False`` is plain value iteration, whose
+        result is not certified (``lower``/``upper`` None).
+        """
         obj = check_objective(objective or self.ir.default_objective or "pmax")
+        check_solve_options(epsilon, max_iterations)
         self._check_against_metric(obj)
         mod = engine_module(self.engine)
         res = mod.solve(self.ir, obj, epsilon=epsilon, sound=sound, timeout=timeout,
-                        max_memory=max_memory)
+                        max_memory=max_memory, max_iterations=max_iterations)
         for k, v in self.time_s.items():
             res.time_s.setdefault(k, v)
+        if sound and not res.certified:
+            raise IterationLimit(
+                f"sound iteration did not bring the bounds within epsilon = {epsilon:g} in "
+                f"{res.iterations} iterations (--max-iterations {max_iterations})",
+                partial={"phase": "iterate", "iterations": res.iterations,
+                         "lower": res.iterates.get("lower")})
         return res
 
     def save_strategy(self, result: Result, path: str | os.PathLike, format: str = "json") -> None:

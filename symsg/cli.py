@@ -22,7 +22,7 @@ import time
 from symsg.errors import InputError, MemoryLimit, ResourceLimit, SymsgError, TimeLimit
 
 EXAMPLES = {
-    "solve": "symsg solve examples/arch/problem.pddl examples/arch/spec.ltlf --sound",
+    "solve": "symsg solve examples/arch/problem.pddl examples/arch/spec.ltlf",
     "info": "symsg info examples/pickplace/problem.pddl --json",
     "export": "symsg export examples/deadlock/problem.pddl --format prism --out /tmp/deadlock",
     "dfa": "symsg dfa examples/arch/spec.ltlf --dot",
@@ -58,6 +58,26 @@ def parse_size(text: str) -> int:
         return int(float(t))
     except ValueError:
         raise UsageError(f"--max-memory: cannot read '{text}' as a size (e.g. 4G, 500M, 80%)") from None
+
+
+def _epsilon(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
+    if not 0.0 < x < 1.0:       # also refuses nan and inf
+        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), not '{text}'")
+    return x
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, not '{text}'")
+    return n
 
 
 def peak_rss_mb() -> float:
@@ -115,8 +135,18 @@ def build_parser() -> argparse.ArgumentParser:
     _engine_arg(p)
     p.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
                    help="default: rmin if the problem has :metric minimize (total-cost), else pmax")
-    p.add_argument("--epsilon", type=float, default=1e-6, help="precision (default 1e-6)")
-    p.add_argument("--sound", action="store_true", help="two-sided iteration: certified [lower, upper]")
+    p.add_argument("--epsilon", type=_epsilon, default=1e-6,
+                   help="precision, a number in (0, 1): the certified bounds are at most "
+                        "epsilon apart (relative above 1 for costs; default 1e-6)")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--sound", action="store_true",
+                      help="certified bounds [lower, upper] (the default; kept for scripts)")
+    mode.add_argument("--unsound", action="store_true",
+                      help="plain value iteration: faster, but the value is not certified "
+                           "(its error can exceed epsilon)")
+    p.add_argument("--max-iterations", type=_positive_int, default=1_000_000, metavar="N",
+                   help="iteration cap; sound iteration that has not closed its bounds by "
+                        "then ends with exit code 3 and the bounds reached (default 1000000)")
     p.add_argument("--strategy", metavar="FILE", help="write the robot's strategy to FILE")
     p.add_argument("--strategy-format", choices=["json", "dot", "dd"], default="json",
                    help="json: one entry per state; dot: a graph (small models); dd: the "
@@ -246,8 +276,9 @@ def cmd_solve(args, *, demo: bool = False) -> int:
         game = problem.build(engine)
         _print_warnings(game, args.quiet)
         res = game.solve(getattr(args, "objective", None), epsilon=getattr(args, "epsilon", 1e-6),
-                         sound=getattr(args, "sound", False) or demo, timeout=timeout,
-                         max_memory=max_mem)
+                         sound=not getattr(args, "unsound", False), timeout=timeout,
+                         max_memory=max_mem,
+                         max_iterations=getattr(args, "max_iterations", 1_000_000))
     strategy_written = None
     if getattr(args, "strategy", None):
         from symsg.io.strategy_file import strategy_to_dd, strategy_to_dot, strategy_to_json
@@ -283,11 +314,12 @@ def cmd_solve(args, *, demo: bool = False) -> int:
         print(json.dumps(out, default=str))
         return 0
     obj = res.objective
-    if res.lower != res.upper:
+    if res.certified and res.lower != res.upper:
         val = f"{res.value:.6g} in [{res.lower:.6g}, {res.upper:.6g}]"
     else:
         val = f"{res.value:.6g}"
-    cert = "certified" if res.certified else "not certified (plain value iteration)"
+    cert = "certified" if res.certified else \
+        "not certified: plain value iteration (--unsound), the error may exceed epsilon"
     name = os.path.basename(problem.paths.get("problem") or "")
     print(f"{name}: {obj} = {val}  ({cert})")
     print(f"  game: {out['states']} states, {out['choices']} choices, {out['transitions']} "

@@ -92,6 +92,10 @@ class MemoryLimit(ResourceLimit):
     """The decision-diagram manager or the process ran out of its memory budget."""
 
 
+class IterationLimit(ResourceLimit):
+    """Sound iteration did not close its bounds to within epsilon in ``--max-iterations``."""
+
+
 class TimeLimit(ResourceLimit):
     """The time budget (``--timeout``) expired."""
 

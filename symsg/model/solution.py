@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from typing import Iterator, Protocol
 
 OBJECTIVES = ("pmax", "pmin", "rmin", "rmax")
+DEFAULT_MAX_ITERATIONS = 1_000_000
 
 
 def check_objective(objective: str) -> str:
@@ -19,6 +20,17 @@ def check_objective(objective: str) -> str:
         from symsg.errors import InputError
         raise InputError(f"unknown objective '{objective}': expected one of {', '.join(OBJECTIVES)}")
     return obj
+
+
+def check_solve_options(epsilon: float, max_iterations: int) -> None:
+    """``epsilon`` a finite number in (0, 1), ``max_iterations`` a positive integer."""
+    from symsg.errors import InputError
+
+    if not isinstance(epsilon, (int, float)) or not 0.0 < float(epsilon) < 1.0:
+        raise InputError(f"epsilon must be a number in (0, 1), not {epsilon!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) \
+            or max_iterations < 1:
+        raise InputError(f"max_iterations must be a positive integer, not {max_iterations!r}")
 
 
 class Strategy(Protocol):
@@ -38,16 +50,15 @@ class Strategy(Protocol):
 class Result:
     """The answer for the initial product state, plus everything the CLI reports.
 
-    ``value`` is the computed value; ``lower``/``upper`` are sound bounds when
-    ``sound`` was requested (otherwise both equal ``value`` and
-    ``certified`` is False unless the value was decided exactly by the
-    qualitative precomputation). For Rmin/Rmax an infinite value is
-    ``float('inf')``.
+    ``certified``: ``[lower, upper]`` is proven to contain the value, and ``value`` lies
+    in it (decided exactly by the qualitative precomputation, or by sound iteration).
+    Otherwise (plain value iteration) ``lower`` and ``upper`` are None: an estimate is
+    not a bound. For Rmin/Rmax an infinite value is ``float('inf')``.
     """
 
     value: float
-    lower: float
-    upper: float
+    lower: float | None
+    upper: float | None
     objective: str
     engine: str
     certified: bool = False
@@ -56,7 +67,18 @@ class Result:
     time_s: dict = field(default_factory=dict)       # per phase: build, reach, prob0, prob1, iterate, strategy
     strategy: Strategy | None = None                 # robot's strategy
     counter_strategy: Strategy | None = None         # human's optimal counter-strategy
+    #: uncertified results: the iterates' values at the initial state (the lower one is a
+    #: lower bound when sound iteration ran out of iterations); never printed as bounds
+    iterates: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        if not self.certified:
+            # what the iteration reached, for diagnostics: the lower iterate of sound
+            # iteration is a lower bound, nothing else here is proven
+            self.iterates = {"lower": self.lower, "upper": self.upper}
+            self.lower = self.upper = None
 
     @property
-    def bounds(self) -> tuple[float, float]:
-        return (self.lower, self.upper)
+    def bounds(self) -> tuple[float, float] | None:
+        """``(lower, upper)`` when certified, else None."""
+        return (self.lower, self.upper) if self.certified else None
