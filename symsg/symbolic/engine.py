@@ -217,11 +217,9 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
             max_iterations: int, times: dict, stages: dict, sweeps: str | None = None) -> dict:
     """Qualitative stage then iteration under ``guards``; values as ADDs on the product.
 
-    ``sweeps`` is the value iteration's schedule (``iteration.Sweeps``): by default
-    chained for plain iteration and Jacobi steps for sound iteration, whose upper
-    iterates are Jacobi steps anyway (pickplace-lost 3 x 7 from PDDL, ``--sound``:
-    iteration 17.9 s with a chained lower iterate, 17.5 s with Jacobi steps). Strategy
-    checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
+    ``sweeps`` is the iteration's schedule (``iteration.Sweeps``): chained by default,
+    for sound iteration too (its upper iterate sweeps the same batches from above,
+    ``iteration.UpperSweeps``). Strategy checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
     that comes once per chained sweep (the robot waiting while the human dithers)
     made chained sweeps no faster per sweep than Gauss-Seidel ones at 4x the cost
     (pickplace-lost 3 x 7 from PDDL: chained 259 sweeps 27 s, Gauss-Seidel 274
@@ -240,7 +238,7 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
         return out
     t0 = time.perf_counter()
     if sweeps is None:
-        sweeps = "jacobi" if sound else "chained"
+        sweeps = "chained"
     lower, upper, it, cert, v = iterate_stage(ctx, st, st.v0, epsilon=epsilon, sound=sound,
                                               max_iterations=max_iterations, sweeps=sweeps)
     times["iterate"] = times.get("iterate", 0.0) + time.perf_counter() - t0
@@ -284,6 +282,11 @@ def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
         lower, upper, it, cert = iteration.proper_cost_iteration(
             ctx, st.maybe, v, st.guards, st.maxer, st.proper, epsilon, sound, max_iterations)
         follow = upper
+    elif sound and not st.reward:
+        lower, upper, it, cert = iteration.interval_iteration(
+            ctx, st.maybe, v, st.guards, st.maxer, epsilon, max_iterations, st.cap,
+            sweeps=sweeps)
+        follow = lower
     elif sound:
         lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, v, st.guards,
                                                            st.maxer, st.reward, epsilon,

@@ -352,6 +352,182 @@ def _refine(ctx, maybe, lower, upper, guards, maxer, reward, eps, max_iterations
         upper = m.ite(maybe, bellman(ctx, upper, guards, maxer, reward), upper)
 
 
+# ---------------------------------------------------------------- interval iteration
+
+UPPER_MIN_EVERY_BATCH = False
+
+
+class UpperSweeps:
+    """Chained sweeps from above: the upper iterate of :func:`interval_iteration`.
+
+    The batches of the lower :class:`Sweeps`, but a maximum cannot be taken piecewise
+    from above, so every batch keeps its masked Q-value ``Q_b`` (the maximum over its
+    choices, -inf where it has none), recomputed from the current iterate when its turn
+    comes, and the maximiser's states take ``min(u, max_b Q_b)``. Each ``Q_b`` was
+    computed from an iterate above the value, so it is above the batch's Q-value at the
+    value, and their maximum above the value: the iterate stays an upper bound. The
+    minimiser's states take the minimum over all their choices, as in the lower sweeps.
+    """
+
+    def __init__(self, lower: Sweeps):
+        self.s = lower
+        self.q: dict[int, object] = {}
+
+    def _batch_q(self, classes, u):
+        s = self.s
+        return extremum(s.ctx.m, classes, s.ctx.step.back(u), s.reward, True)
+
+    def __call__(self, u):
+        s = self.s
+        m = s.ctx.m
+        if s.mode == "jacobi":
+            return m.ite(s.maybe, bellman(s.ctx, u, s.guards, s.maxer, s.reward).min(u), u)
+        if not self.q:
+            for b, classes in zip(s.batches, s.batch_classes):
+                if classes:
+                    self.q[id(b)] = self._batch_q(classes, u)
+        region = s.region[s.maxer]
+        start = u
+        for b, classes in zip(s.batches, s.batch_classes):
+            if classes:
+                self.q[id(b)] = self._batch_q(classes, u)
+                best = None
+                for q in self.q.values():
+                    best = q if best is None else best.max(q)
+                u = m.ite(region, best.min(u).max(0.0), u)
+            if UPPER_MIN_EVERY_BATCH:
+                u = s._min(u).min(u)
+        if not UPPER_MIN_EVERY_BATCH:
+            u = s._min(u).min(u)
+        if s.grid is None or u.node_count() < ROUND_MIN_NODES:
+            return u
+        return start.min(-((-u).round_down(s.grid)))      # rounded up, as the lower down
+
+
+class _Deflation:
+    """Lower the upper bound on end components (Kelmendi, Kraemer, Kretinsky, Weininger,
+    "Value Iteration for Simple Stochastic Games", CAV 2018).
+
+    Restrict the minimiser to its choices that are optimal for the lower bound; let ``Z``
+    be the states that can stay among the maybe states forever under that restriction
+    (:func:`qualitative.staying_region`). From a state of ``Z`` the minimiser can keep the
+    play in ``Z`` (a staying choice in every state), where the target is never reached,
+    until the maximiser takes an *exit* (a choice with an outcome outside ``Z``); so the
+    state is worth at most the best exit the maximiser can reach inside ``Z`` against the
+    minimiser's best staying strategy, or 0. That bound is a least fixpoint: ``b`` is the
+    exits' Q-value (from the upper bound) where they are, and grows by ``b(s) :=
+    max(b(s), max over outcomes b(s'))`` over the maximiser's staying choices, ``b(s) :=
+    min over its staying choices of the max over outcomes`` for the minimiser. Sound
+    for any restriction; the optimal one makes it converge. ``Z`` is recomputed at
+    iterations 1, 2, 4, 8, ... (the optimal choices settle). The dual of
+    :class:`_Inflation`.
+    """
+
+    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
+        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
+        self.next = 1
+        self.z = ctx.enc.zero
+        self.exits: list = []
+        self.stay: list = []
+
+    def _recompute(self, lower):
+        from . import qualitative
+        from .strategy import _optimal
+
+        ctx = self.ctx
+        opt = _optimal(ctx, lower, self.guards, self.maxer, False, self.tol)
+        restricted = {k: (a if k[1] == self.maxer else opt[k]) for k, a in self.guards.items()}
+        restricted = {k: a for k, a in restricted.items() if a != ctx.enc.zero}
+        choices = [(ctx.groups[gi], a) for (gi, _), a in restricted.items()]
+        self.z = z = qualitative.staying_region(ctx, choices, self.maybe)
+        uz = ctx.step.back(z)
+        self.exits, self.stay = [], []
+        for (gi, p), a in restricted.items():
+            g = ctx.groups[gi]
+            inside = z & g.all(uz)
+            if (a & inside) != ctx.enc.zero:
+                self.stay.append((g, a & inside, p))
+            if p == self.maxer:
+                ex = a & z & ~inside
+                if ex != ctx.enc.zero:
+                    self.exits.append((g, ex))
+
+    def __call__(self, lower, upper, it: int):
+        ctx, m = self.ctx, self.ctx.m
+        if it >= self.next:
+            self._recompute(lower)
+            self.next = 2 * it
+        if self.z == ctx.enc.zero:
+            return upper
+        ninf, inf = m.const(-INF), m.const(INF)
+        b = ninf
+        if self.exits:
+            b = extremum(m, affine_classes(self.exits), ctx.step.back(upper), False, True)
+        b = m.ite(self.z, b, ninf)
+        is_max = ctx.turn_is(self.maxer)
+        while True:
+            ub = ctx.step.back(b)
+            up, down = b, None
+            for g, a, p in self.stay:
+                succ = None
+                for _, eff in g.outcomes:
+                    t = eff.pre(ub)
+                    succ = t if succ is None else succ.max(t)
+                if p == self.maxer:
+                    up = up.max(m.ite(a, succ, ninf))
+                else:
+                    t = m.ite(a, succ, inf)
+                    down = t if down is None else down.min(t)
+            nb = m.ite(self.z, m.ite(is_max, up, b if down is None else down), ninf)
+            if nb == b:
+                break
+            b = nb
+        return m.ite(self.z, upper.min(b.max(0.0)), upper)
+
+
+#: :func:`interval_iteration` deflates after the first sweeps and then after every
+#: DEFLATE_EVERY-th: deflation is sound at any frequency, and on pickplace-lost deflating
+#: every 5th sweep took as many sweeps as deflating every one, at a quarter of its cost
+DEFLATE_EVERY = 4
+
+
+def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
+                       max_iterations: int, cap: float, sweeps: str = "chained"):
+    """Sound bounds for probabilities: the lower iterate ascends from ``v`` by
+    :class:`Sweeps`, the upper descends from ``cap`` by :class:`UpperSweeps` with
+    :class:`_Deflation`, until they are at most ``eps`` apart at the initial state. Both
+    are rounded to the grid of approximate sweeps (:func:`value_iteration`), the lower
+    down and the upper up, so both stay bounds.
+    The explicit engine runs the same algorithm (``explicit.iteration.
+    interval_iteration``). Returns ``(lower, upper, iterations, certified)``."""
+    m = ctx.m
+    sweep = Sweeps(ctx, maybe, guards, maxer, False, sweeps)
+    down = UpperSweeps(sweep)
+    deflate = _Deflation(ctx, guards, maxer, maybe)
+    lower, upper = v, m.ite(maybe, m.const(cap), v)
+    it = 0
+    while True:
+        lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
+        if up - lo <= eps:
+            log.info("interval iteration: %d sweeps, gap %.3g", it, up - lo)
+            return lower, upper, it, True
+        if it >= max_iterations:
+            return lower, upper, it, False
+        it += 1
+        ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
+        new_lower = sweep(lower)
+        new_upper = down(upper)
+        deflated = it < DEFLATE_EVERY or it % DEFLATE_EVERY == 0
+        if deflated:
+            new_upper = deflate(new_lower, new_upper, it)
+        if deflated and new_lower == lower and new_upper == upper and it > deflate.next // 2:
+            log.info("interval iteration: bounds stationary at [%g, %g]; not certified", lo, up)
+            return lower, upper, it, False
+        if sweep.mode != "jacobi":
+            _refine_grid(ctx, sweep, lower, new_lower)
+        lower, upper = new_lower, new_upper
+
+
 # ---------------------------------------------------------------- zero-cost end components
 
 def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: float,

@@ -329,29 +329,36 @@ def _closed(ctx: Context, guards, player: int, x, target, choice) -> bool:
     return True
 
 
-def zero_cost_end_components(ctx: Context, guards, within):
-    """The states of ``within`` that can stay in it forever by zero-cost choices alone.
+def staying_region(ctx: Context, choices, within):
+    """The states of ``within`` that can stay in it forever by ``choices`` alone.
 
-    ``nu X. within & (some enabled zero-cost choice of the state's owner has all its
-    outcomes in X)``: the union of the end components of the game restricted to its
-    zero-cost choices, with the states that lead into them by such choices. It is
-    empty exactly when there is no zero-cost end component in ``within`` (a nonempty
-    X is closed under its staying choices, so it contains a bottom component of
-    them). ``guards`` decide which choices count (a player restricted to some of its
-    choices, e.g. the cost maximiser to its optimal ones, keeps only those).
+    ``choices``: (group, allowed set) pairs. ``nu X. within & (some choice of ``choices``
+    enabled in the state has all its outcomes in X)``: the union of the end components of
+    the game restricted to ``choices``, with the states that lead into them by such
+    choices. It is empty exactly when there is no such end component in ``within`` (a
+    nonempty X is closed under its staying choices, so it contains a bottom component of
+    them).
     """
-    zero = [(g, a) for g in ctx.groups if g.cost == 0
-            for p in (0, 1) if (a := guards.get((g.index, p))) is not None]
     x = within & ctx.reach
-    if not zero:
+    if not choices:
         return ctx.enc.zero
     while x != ctx.enc.zero:
         ux = ctx.step.back(x)
-        new = x & disjoin([a & g.all(ux) for g, a in zero], ctx.enc.zero)
+        new = x & disjoin([a & g.all(ux) for g, a in choices], ctx.enc.zero)
         if new == x:
             break
         x = new
     return x
+
+
+def zero_cost_end_components(ctx: Context, guards, within):
+    """The states of ``within`` that can stay in it forever by zero-cost choices alone
+    (:func:`staying_region`). ``guards`` decide which choices count (a player
+    restricted to some of its choices, e.g. the cost maximiser to its optimal ones,
+    keeps only those)."""
+    zero = [(g, a) for g in ctx.groups if g.cost == 0
+            for p in (0, 1) if (a := guards.get((g.index, p))) is not None]
+    return staying_region(ctx, zero, within)
 
 
 # ---------------------------------------------------------------- breadth-first reference
