@@ -1,6 +1,13 @@
-"""Automatic engine choice: symbolic or hybrid, per model and per phase, from measured sizes.
+"""Automatic engine choice: explicit, symbolic or hybrid, per model and per phase.
 
-Every solve starts symbolically (:class:`symsg.symbolic.hybrid.Pipeline`): the
+Small models go to the explicit engine: when the product of the variables' domains
+and the automaton's states (a bound on the product's states, known before anything
+is built) is at most :data:`EXPLICIT_STATES`, or when the symbolic build finds at
+most that many reachable product states. There enumeration costs little and numpy
+iteration beats decision diagrams, whose fixed costs (many effect groups, each a few
+ADD operations per sweep) dominate small models such as tic-tac-toe.
+
+Every other solve starts symbolically (:class:`symsg.symbolic.hybrid.Pipeline`): the
 model, reachability and the game Prob0/Prob1 sets are built as decision
 diagrams, whose size depends on the model's structure rather than on its
 number of states. Then, for the numerical phase:
@@ -30,8 +37,10 @@ names the engine of every phase, the reason and the measured numbers.
 from __future__ import annotations
 
 import logging
+import math
 import time
 
+from symsg import explicit
 from symsg.errors import MemoryLimit, ResourceLimit
 from symsg.model import ir
 from symsg.model.solution import Result, check_objective
@@ -40,6 +49,7 @@ from symsg.symbolic.hybrid import Pipeline, available_memory
 
 log = logging.getLogger(__name__)
 
+EXPLICIT_STATES = 100_000    # product states at most: the explicit engine
 PROBE_ITERATIONS = 16        # symbolic steps measured before choosing
 PROBE_SHARE = 0.25           # ... taking at most this share of the time spent so far
 PROBE_MIN_S = 0.5            # ... or this many seconds, whichever is larger
@@ -63,9 +73,21 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
     """Solve ``game`` choosing the engine per phase (module docstring); COMMON interface."""
     objective = check_objective(objective)
     t_start = time.perf_counter()
+    bound = math.prod(float(v.size) for v in game.variables) * game.automaton.num_states
+    if bound <= EXPLICIT_STATES:
+        return _explicit(game, objective, f"at most {bound:,.0f} product states (the "
+                         f"product of the variables' domains)", epsilon=epsilon, sound=sound,
+                         timeout=timeout, max_memory=max_memory,
+                         max_iterations=max_iterations)
     pipe = None
     try:
         pipe = Pipeline(game, objective, timeout=timeout, max_memory=max_memory, order=order)
+        reachable = pipe.stats["product_states"]
+        if reachable <= EXPLICIT_STATES:
+            left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t_start))
+            return _explicit(game, objective, f"{reachable:,} reachable product states",
+                             epsilon=epsilon, sound=sound, timeout=left,
+                             max_memory=max_memory, max_iterations=max_iterations)
         st = pipe.qualitative()
         if st.decided is not None:
             choice = dict(_phases("symbolic"), iterate="none",
@@ -139,6 +161,18 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         if not exc.partial and pipe is not None:
             exc.partial = pipe.partial
         raise
+
+
+def _explicit(game: ir.Game, objective: str, why: str, **kw) -> Result:
+    reason = f"{why}, at most {EXPLICIT_STATES:,}: small enough to enumerate"
+    log.info("auto: explicit (%s)", reason)
+    res = explicit.solve(game, objective, **kw)
+    res.engine = "auto(explicit)"
+    res.stats["engine_choice"] = {"build": "explicit", "reach": "explicit",
+                                  "prob0": "explicit", "prob1": "explicit",
+                                  "iterate": "explicit", "strategy": "explicit",
+                                  "reason": reason}
+    return res
 
 
 def _symbolic(pipe: Pipeline, st, reason: str, measured: dict, v, done: int, *, epsilon: float,

@@ -32,10 +32,12 @@ SETTINGS = dict(max_examples=20, deadline=None,
 #: path name -> module attributes that force it
 PATHS = {
     "default": {},
+    "explicit": {"EXPLICIT_STATES": 10 ** 18},
+    "probe": {"EXPLICIT_STATES": 0},
     "symbolic": {"COMPRESSION": 1e-12, "GROWTH": 1e12, "NS_PER_TRANSITION": 1e12,
-                 "PROBE_ITERATIONS": 2},
-    "hybrid": {"COMPRESSION": 1e12, "PROBE_ITERATIONS": 2},
-    "memory": {"MEMORY_SHARE": 0.0},
+                 "PROBE_ITERATIONS": 2, "EXPLICIT_STATES": 0},
+    "hybrid": {"COMPRESSION": 1e12, "PROBE_ITERATIONS": 2, "EXPLICIT_STATES": 0},
+    "memory": {"MEMORY_SHARE": 0.0, "EXPLICIT_STATES": 0},
 }
 
 
@@ -60,7 +62,7 @@ def _solve(path: str, game, objective: str, **kw):
 @pytest.mark.parametrize("name", ["pickplace", "pickplace-prob"])
 def test_decided_examples_stay_symbolic(name):
     game = _ir(name)
-    res = auto.solve(game, "pmax")
+    res = _solve("probe", game, "pmax")
     ref = explicit.solve(game, "pmax")
     assert res.engine == "auto(symbolic)"
     assert res.iterations == 0 and res.certified
@@ -91,11 +93,34 @@ def test_forced_paths_on_deadlock_example(path, engine, sound):
         assert res.certified and res.upper - res.lower <= 1e-6
 
 
+@pytest.mark.parametrize("name", ["deadlock", "tictactoe"])
+def test_small_models_go_explicit_by_their_domains(name):
+    game = _ir(name)
+    res = auto.solve(game, "pmax", sound=True)
+    ref = explicit.solve(game, "pmax", sound=True)
+    assert res.engine == "auto(explicit)"
+    assert "product of the variables' domains" in res.stats["engine_choice"]["reason"]
+    assert res.certified and res.lower <= ref.upper and ref.lower <= res.upper
+
+
+def test_small_reachable_product_goes_explicit():
+    """deadlock: 3,600 product states by its domains, 1,700 reachable."""
+    game = _ir("deadlock")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(auto, "EXPLICIT_STATES", 2000)
+        res = auto.solve(game, "pmax")
+    assert res.engine == "auto(explicit)"
+    assert "1,700 reachable product states" in res.stats["engine_choice"]["reason"]
+    assert {k: res.stats[k] for k in COUNTS} == \
+        {k: v for k, v in explicit.solve(game, "pmax").stats.items() if k in COUNTS}
+
+
 def test_probe_convergence_finishes_symbolically():
     game = _ir("arch")                       # pmax converges in 7 iterations
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(auto, "COMPRESSION", 1e-12)   # keep probing however large the ADD
         mp.setattr(auto, "PROBE_MIN_S", 1e6)
+        mp.setattr(auto, "EXPLICIT_STATES", 0)
         res = auto.solve(game, "pmax")
     ref = explicit.solve(game, "pmax")
     assert res.engine == "auto(symbolic)"
@@ -120,7 +145,7 @@ def test_random_games_auto_equals_explicit(game, objective, path, sound):
     res = _solve(path, game, objective, epsilon=1e-9 if not sound else 1e-7, sound=sound)
     assert close(res.value, ref.value, 1e-6), (path, res.value, ref.value)
     assert {k: res.stats[k] for k in COUNTS} == {k: ref.stats[k] for k in COUNTS}
-    assert res.engine in ("auto(symbolic)", "auto(hybrid)")
+    assert res.engine in ("auto(symbolic)", "auto(hybrid)", "auto(explicit)")
     if sound and not math.isinf(ref.value):
         # against the explicit engine's certified interval: its plain value (epsilon 1e-9,
         # relative for costs) can itself be 2e-9 below a cost of 6, below a sound lower bound
@@ -137,6 +162,6 @@ def test_cli_json_reports_engine_choice():
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["engine"].startswith("auto(")
-    assert data["engine_choice"]["iterate"] in ("symbolic", "hybrid")
+    assert data["engine_choice"]["iterate"] in ("symbolic", "hybrid", "explicit")
     ref = explicit.solve(_ir("deadlock"), "pmax")
     assert close(data["value"], ref.value)
