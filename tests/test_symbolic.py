@@ -319,9 +319,11 @@ def test_free_self_loop_is_not_free():
         assert res.strategy.action((0, 0), 0) == "go"
         assert res.certified == sound
         assert res.stats["dd_nodes"]["zero_cost_ec"] > 1      # detected (not the constant 0)
-        # auto probes by iterating from below (towards the least fixpoint, 0 here) and then
-        # finishes symbolically through the same stage
-        res = auto.solve(game, "rmin", sound=sound)
+        # auto (made to skip the explicit engine) probes by iterating from below (towards
+        # the least fixpoint, 0 here) and then finishes symbolically through the same stage
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr(auto, "EXPLICIT_STATES", 0)
+            res = auto.solve(game, "rmin", sound=sound)
         assert res.engine == "auto(symbolic)" and close(res.value, 1.0)
         assert res.strategy.action((0, 0), 0) == "go"
 

@@ -47,8 +47,8 @@ def _le(ctx, a, b, tol=1e-9):
 @given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES))
 def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, objective, mode):
     ctx, maxer, maybe, v0 = _stage(game, objective)
-    _, upper, _, cert = iteration.sound_iteration(ctx, maybe, v0, ctx.guards, maxer, False,
-                                                  1e-8, 100_000, 1.0)
+    _, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+                                                     1e-8, 100_000, 1.0)
     assert cert
     sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode)
     v = v0
@@ -75,8 +75,8 @@ def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximat
     ref = explicit.solve(game, objective, sound=True, epsilon=1e-8)
     assert ctx.value_at_initial(v) == pytest.approx(ref.value, abs=1e-6)
     # rounded down or not, an iterate never passes the value
-    _, upper, _, cert = iteration.sound_iteration(ctx, maybe, v0, ctx.guards, maxer, False,
-                                                  1e-8, 100_000, 1.0)
+    _, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+                                                     1e-8, 100_000, 1.0)
     assert cert and _le(ctx, v, upper)
 
 
@@ -200,3 +200,26 @@ def test_the_humans_quitting_makes_one_class_on_pickplace_lost():
     for _ in range(3):
         v = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False)(v)
     _check_classes(ctx, v, False, 0.0)
+
+
+@settings(**{**SETTINGS, "max_examples": 40})
+@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)))
+def test_upper_sweeps_descend_and_stay_above_the_value(game, objective, mode):
+    """From the trivial bound 1, sweeps from above never pass below the explicit
+    engine's certified lower bound at any reachable state, and never ascend."""
+    ctx, maxer, maybe, v0 = _stage(game, objective)
+    ref = explicit.solve(game, objective, sound=True, epsilon=1e-10)
+    lower, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+                                                         1e-8, 100_000, 1.0, sweeps=mode)
+    assert cert
+    lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
+    assert lo - 1e-9 <= ref.upper and ref.lower <= up + 1e-9
+    down = iteration.UpperSweeps(iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode))
+    u = ctx.m.ite(maybe, ctx.m.const(1.0), v0)
+    for _ in range(30):
+        new = down(u)
+        assert _le(ctx, new, u)                # descending
+        assert _le(ctx, lower, new)            # above every certified lower bound
+        if new == u:
+            break
+        u = new

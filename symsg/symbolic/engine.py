@@ -263,35 +263,56 @@ def strategy_tolerance(reward: bool, epsilon: float) -> float:
     return max(epsilon, 1e-9) if reward else 1e-9
 
 
+def _near_optimal_proper(ctx: Context, st: Stage, v, epsilon: float, max_iterations: int,
+                         sweeps: str):
+    """``(lower iterate, proper strategy, iterations)`` for the cost iteration: plain
+    iteration from ``v``, then the reacher's strategy extracted from it with the
+    progress rule, if it is proper (acceptance almost sure under it from every
+    undecided state); else Prob1's attractor strategy (``Stage.proper``). A near-optimal
+    proper strategy's cost is a near-tight upper bound, where the attractor strategy's
+    can be far above the value and slow to compute."""
+    lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer, True,
+                                             epsilon, max_iterations, sweeps=sweeps)
+    choice = strategy.extract(ctx, lower, st.guards, st.maxer, st.reacher, True, st.target,
+                              st.fin, tol=strategy_tolerance(True, epsilon))[st.reacher]
+    fixed = strategy.restricted_guards(ctx, st.guards, st.reacher, choice)
+    sure, _ = qualitative.almost_sure(ctx, fixed, st.reacher, st.target)
+    if (st.maybe & ~sure) == ctx.enc.zero:
+        return lower, choice, it
+    log.info("cost iteration: the greedy strategy is not proper; Prob1's strategy instead")
+    return lower, st.proper, it
+
+
 def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
                   max_iterations: int, sweeps: str = "chained"):
     """The numerical stage from the sub-fixpoint ``v``: ``(lower, upper, iterations,
     certified, values the strategies are extracted from)``, +inf outside Prob1 for costs.
 
-    Expected costs with zero-cost end components in the undecided region
-    (``Stage.zero_ec``) iterate down from the reacher's proper strategy
-    (:func:`iteration.proper_cost_iteration`): from below, iteration would approach
-    the least fixpoint, which lets the reacher idle in such a cycle for free (SEMANTICS.md
-    4 makes a play that never accepts cost +inf). Strategies then follow the upper
-    iterate, the one that converges to the value.
+    Probabilities, sound: interval iteration with deflation
+    (:func:`iteration.interval_iteration`). Expected costs, sound or with zero-cost end
+    components in the undecided region (``Stage.zero_ec``): iteration down from the
+    reacher's proper strategy (:func:`iteration.proper_cost_iteration`), the explicit
+    engine's algorithm; from below, iteration would approach the least fixpoint, which
+    lets the reacher idle in a zero-cost cycle for free (a play that never accepts costs
+    +inf: docs/semantics-notes.md). Strategies then follow the upper iterate, the one
+    that converges to the value.
     """
     m = ctx.m
-    if st.reward and st.zero_ec is not None and st.zero_ec != ctx.enc.zero:
+    zero_ec = st.reward and st.zero_ec is not None and st.zero_ec != ctx.enc.zero
+    if zero_ec:
         log.info("zero-cost end components (%d states): iterating down from a proper strategy",
                  round(st.zero_ec.count_minterms(len(ctx.enc.state_bits) + len(ctx.enc.qbits))))
+    if st.reward and (sound or zero_ec):
+        v, proper, before = _near_optimal_proper(ctx, st, v, epsilon, max_iterations, sweeps)
         lower, upper, it, cert = iteration.proper_cost_iteration(
-            ctx, st.maybe, v, st.guards, st.maxer, st.proper, epsilon, sound, max_iterations)
+            ctx, st.maybe, v, st.guards, st.maxer, proper, epsilon, sound,
+            max_iterations - before, sweeps=sweeps)
+        it += before
         follow = upper
-    elif sound and not st.reward:
+    elif sound:
         lower, upper, it, cert = iteration.interval_iteration(
             ctx, st.maybe, v, st.guards, st.maxer, epsilon, max_iterations, st.cap,
             sweeps=sweeps)
-        follow = lower
-    elif sound:
-        lower, upper, it, cert = iteration.sound_iteration(ctx, st.maybe, v, st.guards,
-                                                           st.maxer, st.reward, epsilon,
-                                                           max_iterations, st.cap,
-                                                           sweeps=sweeps)
         follow = lower
     else:
         lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer,

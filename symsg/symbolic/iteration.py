@@ -1,4 +1,4 @@
-"""ADD value iteration for games: plain, and sound two-sided (optimistic) iteration.
+"""ADD value iteration for games: plain, and sound two-sided iteration.
 
 One Bellman step (:func:`bellman`) applies the automaton step to the value
 once, then per effect group takes the expectation over its outcomes by
@@ -12,17 +12,15 @@ Gauss-Seidel sweeps (:class:`Sweeps`: chained, batch by batch, like the
 qualitative fixpoints) and stops when successive sweeps differ by less than
 epsilon everywhere: no error bound (``certified=False``).
 
-Sound iteration (:func:`sound_iteration`) follows optimistic value iteration
-(Hartmanns and Kaminski, "Optimistic Value Iteration", CAV 2020): iterate from
-below (by sweeps; the engines pass Jacobi steps, ``engine.analyse``), guess an
-upper bound ``u = l + delta``, and accept it only once ``B(u) <= u`` holds
-everywhere on the maybe states; then ``u`` bounds the least fixpoint (the
-value) from above by Knaster-Tarski, and so do all further ``B^k(u)`` (Jacobi
-steps: the check needs ``B`` itself), which descend while ``l`` ascends until
-``u - l <= epsilon`` at the initial state. This needs no end-component
-analysis: an inductive upper bound is sound in stochastic games as in MDPs,
-whereas the greatest fixpoint reached from the trivial bound is not (the
-end-component problem that KKKW CAV 2018 deflate away).
+Sound iteration runs the explicit engine's algorithms on decision diagrams, so that
+the engines agree by construction. Probabilities: interval iteration
+(:func:`interval_iteration`; Kelmendi, Kraemer, Kretinsky, Weininger, "Value
+Iteration for Simple Stochastic Games", CAV 2018), the lower iterate by sweeps from
+below, the upper by the same sweeps from above (:class:`UpperSweeps`), deflated on end
+components (:class:`_Deflation`), where the greatest fixpoint is not the value.
+Expected costs: :func:`proper_cost_iteration`, down from the certified cost of a
+proper strategy, with the lower bound raised on zero-cost end components
+(:class:`_Inflation`).
 """
 
 from __future__ import annotations
@@ -158,7 +156,7 @@ class Sweeps:
     """
 
     def __init__(self, ctx: Context, maybe, guards, maxer: int, reward: bool,
-                 mode: str = "chained"):
+                 mode: str = "chained", delta: float = 0.0):
         if mode not in SWEEPS:
             raise ValueError(f"unknown sweep mode {mode!r}: one of {', '.join(SWEEPS)}")
         self.ctx = ctx
@@ -167,6 +165,7 @@ class Sweeps:
         self.reward = reward
         self.maxer = maxer
         self.mode = mode
+        self.delta = delta      # every cost raised by it (proper_upper_bound)
         self.region = {p: maybe & ctx.turn_is(p) for p in (0, 1)}
         self.groups = {p: [(g, guards[(g.index, p)]) for g in reversed(ctx.groups)
                            if (g.index, p) in guards] for p in (0, 1)}
@@ -195,13 +194,13 @@ class Sweeps:
     def _max(self, v, classes):
         m = self.ctx.m
         u = self.ctx.step.back(v)
-        acc = extremum(m, classes, u, self.reward, True, acc=v)
+        acc = extremum(m, classes, u, self.reward, True, acc=v, delta=self.delta)
         return m.ite(self.region[self.maxer], acc, v)
 
     def _min(self, v):
         m = self.ctx.m
         u = self.ctx.step.back(v)
-        acc = extremum(m, self.min_classes, u, self.reward, False)
+        acc = extremum(m, self.min_classes, u, self.reward, False, delta=self.delta)
         if acc is None:
             return v
         return m.ite(self.region[1 - self.maxer], acc, v)
@@ -218,8 +217,8 @@ class Sweeps:
         and not below its start (:func:`value_iteration`). Rounding after every batch instead made the ADDs no
         smaller and iteration slower (pickplace-lost 4 x 7: 11.2 s against 5.8 s)."""
         if self.mode == "jacobi":
-            return self.ctx.m.ite(self.maybe,
-                                  bellman(self.ctx, v, self.guards, self.maxer, self.reward), v)
+            return self.ctx.m.ite(self.maybe, bellman(self.ctx, v, self.guards, self.maxer,
+                                                      self.reward, self.delta), v)
         start = v
         for classes in self.batch_classes:
             v = self._min(self._max(v, classes))
@@ -300,58 +299,6 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     return v, it, False
 
 
-def sound_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, eps: float,
-                    max_iterations: int, cap: float | None, sweeps: str = "chained"):
-    """Optimistic value iteration: returns (lower, upper, iterations, certified)."""
-    m = ctx.m
-    total = 0
-    eps_l = eps / 10
-    lower = v
-    sweep = Sweeps(ctx, maybe, guards, maxer, reward, sweeps)
-    for attempt in range(12):
-        lower, it, _ = value_iteration(ctx, maybe, lower, guards, maxer, reward, eps_l,
-                                       max_iterations - total, sweeps=sweep)
-        total += it
-        delta = eps / 2
-        guess = lower + delta if not reward else lower + (lower + 1.0) * delta
-        if cap is not None:
-            guess = guess.min(cap)
-        upper = m.ite(maybe, guess, lower)
-        for _ in range(max(100, 10 * it)):
-            total += 1
-            ctx.check_time("iterate", {"lower": ctx.value_at_initial(lower),
-                                       "upper": ctx.value_at_initial(upper), "iterations": total})
-            bu = m.ite(maybe, bellman(ctx, upper, guards, maxer, reward), upper)
-            bl = m.ite(maybe, bellman(ctx, lower, guards, maxer, reward), lower)
-            if bu.gt(upper) == ctx.enc.zero:          # B(u) <= u: u is an upper bound
-                return _refine(ctx, maybe, bl, bu, guards, maxer, reward, eps,
-                               max_iterations, total)
-            if bl.gt(bu) != ctx.enc.zero:              # the guess crossed the lower bound
-                break
-            lower, upper = bl, bu
-            if total >= max_iterations:
-                break
-        if total >= max_iterations:
-            break
-        eps_l /= 10
-        log.info("optimistic guess %d failed; lower iteration to %.1e", attempt + 1, eps_l)
-    return lower, upper, total, False
-
-
-def _refine(ctx, maybe, lower, upper, guards, maxer, reward, eps, max_iterations, total):
-    m = ctx.m
-    while True:
-        lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-        if up - lo <= eps:
-            return lower, upper, total, True
-        if total >= max_iterations:
-            return lower, upper, total, False
-        total += 1
-        ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": total})
-        lower = m.ite(maybe, bellman(ctx, lower, guards, maxer, reward), lower)
-        upper = m.ite(maybe, bellman(ctx, upper, guards, maxer, reward), upper)
-
-
 # ---------------------------------------------------------------- interval iteration
 
 UPPER_MIN_EVERY_BATCH = False
@@ -375,13 +322,14 @@ class UpperSweeps:
 
     def _batch_q(self, classes, u):
         s = self.s
-        return extremum(s.ctx.m, classes, s.ctx.step.back(u), s.reward, True)
+        return extremum(s.ctx.m, classes, s.ctx.step.back(u), s.reward, True, delta=s.delta)
 
     def __call__(self, u):
         s = self.s
         m = s.ctx.m
         if s.mode == "jacobi":
-            return m.ite(s.maybe, bellman(s.ctx, u, s.guards, s.maxer, s.reward).min(u), u)
+            return m.ite(s.maybe, bellman(s.ctx, u, s.guards, s.maxer, s.reward,
+                                          s.delta).min(u), u)
         if not self.q:
             for b, classes in zip(s.batches, s.batch_classes):
                 if classes:
@@ -531,7 +479,7 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
 # ---------------------------------------------------------------- zero-cost end components
 
 def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: float,
-                       max_iterations: int):
+                       max_iterations: int, sweeps: str = "chained", start=None):
     """A certified upper bound of the expected cost: the cost of the reacher's proper
     strategy ``proper`` (choice ADD, 1 + group index) against a best response.
 
@@ -541,40 +489,46 @@ def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: flo
     from the plain iterate ``w`` is accepted once ``B'(U) <= U`` for the fixed game
     B' with the raised costs, and then ``U >= value of proper >= value``, and
     ``B(U) <= B'(U) <= U`` for the whole game (the reacher minimises over more
-    choices, at lower costs). Returns ``(U, iterations, certified)``; when the check
-    keeps failing, the last guess, uncertified.
+    choices, at lower costs). ``w`` ascends by :class:`Sweeps` of the fixed game from
+    ``start`` (0 by default; any values below the value of the whole game).
+    Returns ``(U, iterations, certified)``; when the check keeps failing, the last
+    guess, uncertified.
     """
     from .strategy import restricted_guards
 
     m, zero = ctx.m, ctx.enc.zero
     fixed = restricted_guards(ctx, guards, 1 - maxer, proper)
     delta = eps * max([1.0] + [g.cost for g in ctx.groups])
+    sweep = Sweeps(ctx, maybe, fixed, maxer, True, sweeps, delta=delta)
 
     def step(x):
         return m.ite(maybe, bellman(ctx, x, fixed, maxer, True, delta), x)
 
-    w = zero * 1.0
-    it = 0
-    while it < max_iterations:
-        it += 1
-        ctx.check_time("iterate", {"iterations": it})
-        new = step(w)
-        converged = new.equal_sup_norm(w, eps / 10)
-        w = new
-        if converged:
-            break
+    w, it, _ = value_iteration(ctx, maybe, zero * 1.0 if start is None else start, fixed,
+                               maxer, True, eps / 10, max_iterations, sweeps=sweep,
+                               approximate=False)
+    # The check holds once B'(w) - w <= margin * (cost + delta) / (1 + margin) everywhere,
+    # so on zero-cost choices w must be close to its fixpoint: sweeps bring it there
+    # faster than a wider margin, which loosens the bound; the margin doubles only after
+    # every PROPER_RETRIES failed checks.
     margin = eps
     upper = w
+    failed = 0
     while it < max_iterations:
         upper = m.ite(maybe, w * (1.0 + margin) + margin * delta, w)
         if step(upper).gt(upper) == zero:
-            log.info("proper strategy's cost certified as an upper bound after %d steps", it)
+            log.info("proper strategy's cost certified as an upper bound after %d sweeps", it)
             return upper, it, True
         it += 1
         ctx.check_time("iterate", {"iterations": it})
-        w = w.max(step(w))
-        margin = min(2.0 * margin, 1.0)
+        w = sweep(w)
+        failed += 1
+        if failed % PROPER_RETRIES == 0:
+            margin = min(2.0 * margin, 1.0)
     return upper, it, False
+
+
+PROPER_RETRIES = 8
 
 
 class _Inflation:
@@ -657,26 +611,26 @@ class _Inflation:
 
 
 def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper, eps: float,
-                          sound: bool, max_iterations: int):
-    """Expected costs with zero-cost end components: iterate down from a proper strategy.
+                          sound: bool, max_iterations: int, sweeps: str = "chained"):
+    """Expected costs: iterate down from a proper strategy's cost (the explicit engine's
+    algorithm, ``explicit.iteration.proper_cost_iteration``).
 
     A play that never accepts costs +inf, so the cost minimiser (the reacher) must
     reach acceptance almost surely; with zero-cost end components the least
     fixpoint, which iteration from below approaches, lets it idle there for free.
     Every fixpoint above the value is the value (``explicit.iteration.
-    proper_cost_iteration`` gives the argument, after Bertsekas and Yu), so Jacobi
-    steps ``U := min(U, B(U))`` from :func:`proper_upper_bound` descend to it. Plain:
-    until successive iterates differ by < eps (``lower == upper``, uncertified).
-    Sound: ``lower`` (from below, a sub-fixpoint) rises by Jacobi steps and
-    :class:`_Inflation`; certified once ``upper - lower <= eps * max(1, lower)`` at
-    the initial state. Returns ``(lower, upper, iterations, certified)``.
+    proper_cost_iteration`` gives the argument, after Bertsekas and Yu), so the
+    upper iterate descends to it from :func:`proper_upper_bound` by
+    :class:`UpperSweeps`. Plain: until successive iterates differ by < eps
+    (``lower == upper``, uncertified). Sound: ``lower`` (from below, a sub-fixpoint)
+    rises by :class:`Sweeps` and :class:`_Inflation`; certified once ``upper - lower
+    <= eps * max(1, lower)`` at the initial state. Returns ``(lower, upper,
+    iterations, certified)``.
     """
-    m = ctx.m
-    upper, it, ok = proper_upper_bound(ctx, maybe, guards, maxer, proper, eps, max_iterations)
-
-    def down(x):
-        return m.ite(maybe, bellman(ctx, x, guards, maxer, True).min(x), x)
-
+    upper, it, ok = proper_upper_bound(ctx, maybe, guards, maxer, proper, eps, max_iterations,
+                                       sweeps, start=lower)
+    sweep = Sweeps(ctx, maybe, guards, maxer, True, sweeps)
+    down = UpperSweeps(sweep)
     if not sound:
         while it < max_iterations:
             it += 1
@@ -696,8 +650,7 @@ def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper
         it += 1
         ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
         new_upper = down(upper)
-        new_lower = m.ite(maybe, bellman(ctx, lower, guards, maxer, True), lower).max(lower)
-        new_lower = inflate(new_lower, new_upper, it)
+        new_lower = inflate(sweep(lower).max(lower), new_upper, it)
         if new_upper == upper and new_lower == lower and it > inflate.next // 2:
             log.info("zero-cost end components: bounds stationary at [%g, %g] (the union "
                      "bound of the inflation); not certified", lo, up)
