@@ -23,7 +23,7 @@ from scaling import pickplace_game  # noqa: E402
 from test_symbolic import SETTINGS, games  # noqa: E402
 
 from symsg import explicit  # noqa: E402
-from symsg.symbolic import engine, iteration, qualitative  # noqa: E402
+from symsg.symbolic import engine, iteration, qualitative, qvalues  # noqa: E402
 
 MODES = ("chained", "gauss-seidel")
 
@@ -53,7 +53,7 @@ def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, o
     sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode)
     v = v0
     for _ in range(30):
-        jacobi = ctx.m.ite(maybe, iteration.bellman(ctx, v, ctx.guards, maxer, False), v)
+        jacobi = ctx.m.ite(maybe, qvalues.bellman(ctx, v, ctx.guards, maxer, False), v)
         new = sweep(v)
         assert _le(ctx, jacobi, new)          # at least one Jacobi step
         assert _le(ctx, v, new)               # ascending
@@ -149,12 +149,12 @@ def test_expensive_chains_fall_back_to_gauss_seidel(monkeypatch):
 
 def _per_group(ctx, guards, player, u, reward, maximise, delta=0.0):
     """The extremum over ``player``'s allowed choices, one Q-value per group (the reference
-    for ``iteration.extremum``'s classes)."""
+    for ``qvalues.extremum``'s classes)."""
     acc = None
     for g in ctx.groups:
         a = guards.get((g.index, player))
         if a is not None:
-            acc = iteration._fold(ctx.m, acc, a, iteration._q(g, u, reward, delta), maximise)
+            acc = qvalues.fold(ctx.m, acc, a, qvalues.q_value(g, u, reward, delta), maximise)
     return acc
 
 
@@ -163,7 +163,7 @@ def _check_classes(ctx, v, reward, delta):
     for player in (0, 1):
         for maximise in (True, False):
             ref = _per_group(ctx, ctx.guards, player, u, reward, maximise, delta)
-            got = iteration.extremum(ctx.m, iteration.player_classes(ctx, ctx.guards, player),
+            got = qvalues.extremum(ctx.m, qvalues.player_classes(ctx, ctx.guards, player),
                                      u, reward, maximise, delta=delta)
             if ref is None:
                 assert got is None
@@ -182,7 +182,7 @@ def test_affine_classes_give_the_per_group_extremum(game, reward, steps, delta):
     v = ctx.m.ite(ctx.reach & ctx.accepting, 1.0, 0.0)
     for _ in range(steps):
         v = ctx.m.ite(ctx.accepting, v,
-                      iteration.bellman(ctx, v, ctx.guards, 0, reward).max(0.0).min(50.0))
+                      qvalues.bellman(ctx, v, ctx.guards, 0, reward).max(0.0).min(50.0))
     _check_classes(ctx, v, reward, delta)
 
 
@@ -190,7 +190,7 @@ def test_the_humans_quitting_makes_one_class_on_pickplace_lost():
     game = pickplace_game(3, 6, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
     human = [g for g in ctx.groups if (g.index, 1) in ctx.guards]
-    classes = iteration.player_classes(ctx, ctx.guards, 1)
+    classes = qvalues.player_classes(ctx, ctx.guards, 1)
     # moves to l, grasp-or-place per object: one class with tail "quit" (5%); then the
     # move to TERM (quits for sure) and the wait (drops what the human holds)
     assert max(len(c[3]) for c in classes) == len(human) - 2

@@ -48,7 +48,7 @@ from symsg.model.solution import Result, check_objective
 
 from . import engine as sym_engine
 from .engine import Stage
-from . import iteration, reach, strategy
+from . import qvalues, reach, strategy
 from .context import Context
 
 log = logging.getLogger(__name__)
@@ -168,7 +168,7 @@ class Pipeline:
         while done < min(iterations, max_iterations):
             done += 1
             ctx.check_time("iterate", {"lower": ctx.value_at_initial(v), "iterations": done})
-            new = m.ite(st.maybe, iteration.bellman(ctx, v, st.guards, st.maxer, st.reward), v)
+            new = m.ite(st.maybe, qvalues.bellman(ctx, v, st.guards, st.maxer, st.reward), v)
             nodes.append(new.node_count())
             if new.equal_sup_norm(v, epsilon):
                 v, converged = new, True

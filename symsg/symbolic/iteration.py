@@ -26,95 +26,15 @@ proper strategy, with the lower bound raised on zero-cost end components
 from __future__ import annotations
 
 import logging
-import math
 import time
 
+from . import qualitative
 from .context import Context
+from .qvalues import INF, affine_classes, bellman, extremum, optimal
+from .strategy import restricted_guards
 from .transitions import batches_by_shape, interleave, split_connectors
 
 log = logging.getLogger(__name__)
-
-INF = math.inf
-
-
-def _q(g, u, reward: bool, delta: float = 0.0):
-    """Q-value of one choice of group ``g`` given ``u = step.back(v)``: expectation (+ cost,
-    + ``delta``: every cost raised by it, for :func:`proper_upper_bound`)."""
-    q = g.expect(u)
-    c = g.cost + delta if reward else 0.0
-    return q + c if c else q
-
-
-def _fold(m, acc, guard, q, maximise: bool):
-    """``acc`` max= (min=) ``q`` where ``guard`` holds; -inf (+inf) elsewhere: the mask."""
-    t = m.ite(guard, q, m.const(-INF if maximise else INF))
-    return t if acc is None else (acc.max(t) if maximise else acc.min(t))
-
-
-def affine_classes(items: list) -> list[tuple[float, list, float, list]]:
-    """``items`` ((group, guard) pairs) in classes whose Q-values differ in one outcome only.
-
-    A group's Q-value is ``p * u(head(s)) + T(s) + cost`` with ``head`` its most
-    likely outcome and ``T`` the expectation over the others. Groups with the same
-    ``p``, cost and ``T`` (the same other outcomes, as cofactors: :attr:`Effect.key`)
-    form a class, and since ``x -> p * x + T + cost`` is increasing (``p > 0``) the
-    extremum over a class's masked choices is ``p * ext_a mask_a(u(head_a)) + T +
-    cost``: one scaling and one sum per class instead of per group (floating-point
-    rounding is monotone too, so the numbers are those of the per-group fold).
-    Pick-and-place with a human who quits with 5% at every step: all the human's
-    moves, grasps and places are one class (``T`` = 5% "quit"). Returns
-    ``(p, tail outcomes, cost, [(group, head effect, guard), ...])`` in first-seen order.
-    """
-    classes: dict = {}
-    for g, a in items:
-        outs = g.outcomes
-        hi = max(range(len(outs)), key=lambda i: outs[i][0])
-        p, head = outs[hi]
-        tail = [outs[i] for i in range(len(outs)) if i != hi]
-        keys = [(q, e.key) for q, e in tail]
-        key = ((p, g.cost, tuple(sorted(keys))) if all(k is not None for _, k in keys)
-               else ("group", g.index))
-        cls = classes.get(key)
-        if cls is None:
-            cls = classes[key] = (p, tail, g.cost, [])
-        cls[3].append((g, head, a))
-    return list(classes.values())
-
-
-def extremum(m, classes, u, reward: bool, maximise: bool, acc=None, delta: float = 0.0):
-    """``acc`` max= (min=) the Q-value of every allowed choice of ``classes``
-    (:func:`affine_classes`) given ``u = step.back(v)``; masked -inf (+inf) where none is."""
-    for p, tail, cost, members in classes:
-        x = None
-        for _, head, a in members:
-            x = _fold(m, x, a, head.pre(u), maximise)
-        if p != 1.0:
-            x = x * p
-        for q, eff in tail:
-            t = eff.pre(u)
-            x = x + (t if q == 1.0 else t * q)
-        c = cost + delta if reward else 0.0
-        if c:
-            x = x + c
-        acc = x if acc is None else (acc.max(x) if maximise else acc.min(x))
-    return acc
-
-
-def player_classes(ctx: Context, guards, player: int) -> list:
-    """:func:`affine_classes` of ``player``'s allowed choices in ``guards``, group order."""
-    return affine_classes([(g, guards[(g.index, player)]) for g in ctx.groups
-                           if (g.index, player) in guards])
-
-
-def bellman(ctx: Context, v, guards, maxer: int, reward: bool, delta: float = 0.0):
-    """One step: max over the maximiser's allowed choices, min over the other's."""
-    m = ctx.m
-    u = ctx.step.back(v)
-    mx = extremum(m, player_classes(ctx, guards, maxer), u, reward, True, delta=delta)
-    mn = extremum(m, player_classes(ctx, guards, 1 - maxer), u, reward, False, delta=delta)
-    mx = m.const(-INF) if mx is None else mx
-    mn = m.const(INF) if mn is None else mn
-    return m.ite(ctx.turn_is(maxer), mx, mn)
 
 
 class Sweeps:
@@ -379,11 +299,8 @@ class _Deflation:
         self.stay: list = []
 
     def _recompute(self, lower):
-        from . import qualitative
-        from .strategy import _optimal
-
         ctx = self.ctx
-        opt = _optimal(ctx, lower, self.guards, self.maxer, False, self.tol)
+        opt = optimal(ctx, lower, self.guards, self.maxer, False, self.tol)
         restricted = {k: (a if k[1] == self.maxer else opt[k]) for k, a in self.guards.items()}
         restricted = {k: a for k, a in restricted.items() if a != ctx.enc.zero}
         choices = [(ctx.groups[gi], a) for (gi, _), a in restricted.items()]
@@ -494,8 +411,6 @@ def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: flo
     Returns ``(U, iterations, certified)``; when the check keeps failing, the last
     guess, uncertified.
     """
-    from .strategy import restricted_guards
-
     m, zero = ctx.m, ctx.enc.zero
     fixed = restricted_guards(ctx, guards, 1 - maxer, proper)
     delta = eps * max([1.0] + [g.cost for g in ctx.groups])
@@ -558,12 +473,9 @@ class _Inflation:
         self.stay: list = []
 
     def _recompute(self, upper):
-        from . import qualitative
-        from .strategy import _optimal
-
         ctx = self.ctx
         # the maximiser's optimal choices: within tol of B(upper) (upper is no fixpoint)
-        opt = _optimal(ctx, upper, self.guards, self.maxer, True, self.tol)
+        opt = optimal(ctx, upper, self.guards, self.maxer, True, self.tol)
         restricted = {}
         for (gi, p), a in self.guards.items():
             if p == self.maxer:

@@ -25,11 +25,11 @@ for large models keep the ADD (``add``) and query it with ``action``.
 from __future__ import annotations
 
 import logging
-import math
 from typing import Iterator
 
 from . import qualitative
 from .context import Context
+from .qvalues import optimal
 
 log = logging.getLogger(__name__)
 
@@ -72,41 +72,6 @@ class SymbolicStrategy:
         return {"player": ("robot", "human")[self.player], "choices": rows}
 
 
-def _optimal(ctx: Context, v, guards, maxer: int, reward: bool, tol: float):
-    """Per (group, player): allowed choices whose Q-value is within ``tol`` (relative for
-    costs) of the best choice's, ``B(v)``. Compared with ``B(v)`` rather than with ``v``,
-    a state keeps an optimal choice when the iterate is not a fixpoint to within ``tol``
-    (plain iteration stops when successive iterates differ by epsilon, which may exceed
-    ``tol``)."""
-    from .iteration import _fold, _q
-
-    m = ctx.m
-    u = ctx.step.back(v)
-    qs, best = [], [None, None]
-    for g in ctx.groups:
-        pair = [guards.get((g.index, p)) for p in (0, 1)]
-        if pair[0] is None and pair[1] is None:
-            continue
-        q = _q(g, u, reward)
-        qs.append((g, pair, q))
-        for p in (0, 1):
-            if pair[p] is not None:
-                best[p] = _fold(m, best[p], pair[p], q, p == maxer)
-    opt = {}
-    for g, pair, q in qs:
-        for p in (0, 1):
-            if pair[p] is None:
-                continue
-            if reward:      # costs: relative; none where the best is infinite (inf - inf)
-                finite = best[p].lt(math.inf) & best[p].gt(-math.inf)
-                slack = m.ite(finite, best[p].max(1.0) * tol, m.const(0.0))
-            else:
-                slack = tol
-            good = q.ge(best[p] - slack) if p == maxer else q.le(best[p] + slack)
-            opt[(g.index, p)] = pair[p] & good
-    return opt
-
-
 def _first(ctx: Context, states, cond_of) -> object:
     """1 + the first group (by index) whose condition holds, on ``states``."""
     enc = ctx.enc
@@ -137,7 +102,7 @@ def extract(ctx: Context, v, guards, maxer: int, reacher: int, reward: bool, tar
     target (``qualitative.almost_sure_strategy``).
     """
     enc = ctx.enc
-    opt = _optimal(ctx, v, guards, maxer, reward, tol)
+    opt = optimal(ctx, v, guards, maxer, reward, tol)
     live = ctx.reach & ~target
     choice = [enc.zero, enc.zero]
     # progress ranks for the reacher inside ``region``: the order in which the
