@@ -2,9 +2,11 @@
 
 Usage::
 
-    python benchmarks/scaling.py                       # the brief's sweep (long)
+    python benchmarks/scaling.py                       # the default sweep (long)
     python benchmarks/scaling.py --sizes 3x7,5x9 --scenarios 1to1,prob --timeout 120
     python benchmarks/scaling.py --sizes 3x7 --scenarios lost --engines symbolic,explicit
+    python benchmarks/scaling.py --sizes 3x7,5x8 --scenarios lost \
+        --engines symbolic,symbolic-sound --out scaling-sound   # certified against plain
     python benchmarks/scaling.py --one 5x9 1to1 object-major   # one instance, prints JSON
 
 Each instance runs in a subprocess (``--one``) with a wall-clock timeout and an
@@ -137,12 +139,14 @@ def run_one(size: str, scenario: str, order: str, engine: str, objective: str) -
     t0 = time.perf_counter()
     game = pickplace_game(n, L, scenario)
     t_ir = time.perf_counter() - t0
-    if engine == "symbolic":
+    base, _, mode = engine.partition("-")         # "symbolic-sound": certified bounds
+    sound = mode == "sound"
+    if base == "symbolic":
         from symsg.symbolic import solve
-        res = solve(game, objective, order=order, check_strategy=False)
+        res = solve(game, objective, order=order, check_strategy=False, sound=sound)
     else:
         from symsg.explicit import solve
-        res = solve(game, objective)
+        res = solve(game, objective, sound=sound)
     total = time.perf_counter() - t0
     st = res.stats
     return {"instance": f"{scenario}-{size}", "objects": n, "locations": L, "scenario": scenario,
@@ -226,7 +230,9 @@ def main(argv=None):
     ap.add_argument("--sizes", default=",".join(DEFAULT_SIZES))
     ap.add_argument("--scenarios", default="1to1,prob")
     ap.add_argument("--orders", default="object-major")
-    ap.add_argument("--engines", default="symbolic")
+    ap.add_argument("--engines", default="symbolic",
+                    help="comma-separated: symbolic, explicit (plain iteration), "
+                         "symbolic-sound, explicit-sound (certified bounds)")
     ap.add_argument("--timeout", type=float, default=900)
     ap.add_argument("--memory", type=float, default=20, help="GiB per instance")
     ap.add_argument("--out", default="scaling")

@@ -130,7 +130,8 @@ class Game:
 
     def solve(self, objective: str | None = None, *, epsilon: float = 1e-6, sound: bool = True,
               timeout: float | None = None, max_memory: int | None = None,
-              max_iterations: int = DEFAULT_MAX_ITERATIONS) -> Result:
+              max_iterations: int = DEFAULT_MAX_ITERATIONS,
+              check_strategy: bool = False) -> Result:
         """Solve for the initial state; ``objective`` defaults to the problem's (pmax or rmin).
 
         Sound by default: the result's ``[lower, upper]`` is proven to contain the value,
@@ -144,7 +145,8 @@ class Game:
         self._check_against_metric(obj)
         mod = engine_module(self.engine)
         res = mod.solve(self.ir, obj, epsilon=epsilon, sound=sound, timeout=timeout,
-                        max_memory=max_memory, max_iterations=max_iterations)
+                        max_memory=max_memory, max_iterations=max_iterations,
+                        check_strategy=check_strategy)
         for k, v in self.time_s.items():
             res.time_s.setdefault(k, v)
         if sound and not res.certified:

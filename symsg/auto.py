@@ -78,7 +78,7 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         return _explicit(game, objective, f"at most {bound:,.0f} product states (the "
                          f"product of the variables' domains)", epsilon=epsilon, sound=sound,
                          timeout=timeout, max_memory=max_memory,
-                         max_iterations=max_iterations)
+                         max_iterations=max_iterations, check_strategy=check_strategy)
     pipe = None
     try:
         pipe = Pipeline(game, objective, timeout=timeout, max_memory=max_memory, order=order)
@@ -87,7 +87,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t_start))
             return _explicit(game, objective, f"{reachable:,} reachable product states",
                              epsilon=epsilon, sound=sound, timeout=left,
-                             max_memory=max_memory, max_iterations=max_iterations)
+                             max_memory=max_memory, max_iterations=max_iterations,
+                             check_strategy=check_strategy)
         st = pipe.qualitative()
         if st.decided is not None:
             choice = dict(_phases("symbolic"), iterate="none",

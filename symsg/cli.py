@@ -148,6 +148,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="iteration cap; sound iteration that has not closed its bounds by "
                         "then ends with exit code 3 and the bounds reached (default 1000000)")
     p.add_argument("--strategy", metavar="FILE", help="write the robot's strategy to FILE")
+    p.add_argument("--check-strategy", action="store_true",
+                   help="also solve the game with the robot fixed to its strategy (sound): "
+                        "strategy_value and strategy_bounds in the output")
     p.add_argument("--strategy-format", choices=["json", "dot", "dd"], default="json",
                    help="json: one entry per state; dot: a graph (small models); dd: the "
                         "strategy's decision diagram (any size, symbolic engine)")
@@ -278,7 +281,8 @@ def cmd_solve(args, *, demo: bool = False) -> int:
         res = game.solve(getattr(args, "objective", None), epsilon=getattr(args, "epsilon", 1e-6),
                          sound=not getattr(args, "unsound", False), timeout=timeout,
                          max_memory=max_mem,
-                         max_iterations=getattr(args, "max_iterations", 1_000_000))
+                         max_iterations=getattr(args, "max_iterations", 1_000_000),
+                         check_strategy=getattr(args, "check_strategy", False))
     strategy_written = None
     if getattr(args, "strategy", None):
         from symsg.io.strategy_file import strategy_to_dd, strategy_to_dot, strategy_to_json

@@ -241,7 +241,7 @@ def test_counts_equal_brute_force(game, order):
 def test_values_and_strategy_equal_brute_force(game, objective, order):
     _, prod, p0 = brute(game)
     expected = values(game, prod, objective)[p0]
-    res = solve(game, objective, epsilon=1e-9, order=order)
+    res = solve(game, objective, epsilon=1e-9, order=order, check_strategy=True)
     assert close(res.value, expected, 1e-6), (res.value, expected)
     # the robot's strategy attains the value against the best human reply
     fixed = {ps: _action_index(game, res, ps) for ps in prod if owner(game, ps) == 0}
@@ -281,7 +281,8 @@ def test_zero_cost_cycles_equal_brute_force_and_explicit(game, objective, sound)
     value agree with the reference, which iterates from above, and with explicit."""
     _, prod, p0 = brute(game)
     expected = values(game, prod, objective)[p0]
-    res = solve(game, objective, epsilon=1e-6 if sound else 1e-9, sound=sound)
+    res = solve(game, objective, epsilon=1e-6 if sound else 1e-9, sound=sound,
+                check_strategy=True)
     ref = explicit_solve(game, objective, epsilon=1e-9)
     assert close(ref.value, expected, 1e-5 * max(1.0, abs(expected))), (ref.value, expected)
     if math.isinf(expected):
@@ -314,7 +315,7 @@ def test_free_self_loop_is_not_free():
                                               (1, 1, ir.TRUE)))
     game = ir.Game(variables, (0, 0), 0, acts, aut)
     for sound in (False, True):
-        res = solve(game, "rmin", sound=sound)
+        res = solve(game, "rmin", sound=sound, check_strategy=True)
         assert close(res.value, 1.0) and close(res.stats["strategy_value"], 1.0)
         assert res.strategy.action((0, 0), 0) == "go"
         assert res.certified == sound
@@ -355,7 +356,7 @@ def test_spoiling_beats_a_cycle_of_infinite_choices():
         assert res.strategy.action((0, 0), 0) == "stall", res.engine
         fixed = {ps: _action_index(game, res, ps) for ps in prod if owner(game, ps) == 0}
         assert math.isinf(values(game, prod, "rmax", fixed=fixed)[p0]), res.engine
-    res = solve(game, "rmax")
+    res = solve(game, "rmax", check_strategy=True)
     assert math.isinf(res.stats["strategy_value"])
 
 

@@ -46,7 +46,7 @@ def _summary(game, merge: bool, sound: bool = False) -> dict:
         out[f"as{p}"] = y.count_minterms(n)
         out[f"attr{p}_has_initial"] = (a & ctx.initial) != ctx.enc.zero
     for obj in ("pmax", "pmin", "rmin"):
-        res = engine.solve(game, obj, merge=merge, sound=sound)
+        res = engine.solve(game, obj, merge=merge, sound=sound, check_strategy=True)
         out[obj] = res.value
         out[obj + "_strategy"] = res.stats["strategy_value"]
     return out

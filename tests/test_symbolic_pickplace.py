@@ -35,7 +35,7 @@ def test_counts_equal_reference(n, L, scenario, order):
 
 @pytest.mark.parametrize("scenario,expected", [("1to1", 0.0), ("prob", 1.0)])
 def test_paper_values_decided_qualitatively(scenario, expected):
-    res = solve(pickplace_game(2, 6, scenario))
+    res = solve(pickplace_game(2, 6, scenario), check_strategy=True)
     assert res.value == expected and res.certified and res.iterations == 0
     assert res.stats["strategy_value"] == expected
 
@@ -44,6 +44,7 @@ def test_lost_value_matches_reference_and_strategy_attains_it():
     ex = ref.explore(ref.pickplace(2, 6, "prob", 0.02))
     goal = lambda s: s[1] == s[2] == 5 and s[3] == (2, 3)  # noqa: E731
     expected = ref.reach_values(ex, goal)[0]
-    res = solve(pickplace_game(2, 6, "lost"), "pmax", epsilon=1e-8, sound=True)
+    res = solve(pickplace_game(2, 6, "lost"), "pmax", epsilon=1e-8, sound=True,
+                check_strategy=True)
     assert res.certified and res.lower - 1e-9 <= expected <= res.upper + 1e-9
     assert abs(res.stats["strategy_value"] - expected) < 1e-6

@@ -207,6 +207,42 @@ def sound_gap_table() -> str:
                   "plain value inside?", "iterations plain / sound"], out)
 
 
+#: PRISM-games 3.2.4's best wall time (engine, seconds) on pickplace-lost (P = 0.02) at
+#: epsilon 1e-10 (what it needs to be within 1e-6: it stops on successive iterates),
+#: measured on a 2-core, 24 GiB machine like ours under load (+-50 %), structured
+#: PRISM-language model, JVM start included; 5 x 9 did not finish in 600 s
+PRISM_LOST = {"3x7": ("MTBDD", 8.7), "4x7": ("MTBDD", 45.8), "3x11": ("MTBDD", 41.5),
+              "5x8": ("MTBDD", 345.3), "5x9": ("MTBDD", None)}
+
+
+def certified_table() -> str:
+    """The default (certified) solve per engine, the plain solve, and PRISM-games."""
+    rows = read("certified")
+    cmd = "python benchmarks/run.py pickplace-lost --sizes 3x7,4x7,3x11,5x8 --engines ..."
+    if rows is None:
+        return missing(cmd)
+    idx = by(rows, "instance", "engine", "mode")
+    out = []
+    for (inst, eng, mode), r in sorted(idx.items(), key=lambda kv: (
+            int(kv[1]["objects"]), int(kv[1]["locations"]), kv[0][2] != "sound", kv[0][1])):
+        size = f"{r['objects']}x{r['locations']}"
+        peer, peer_s = PRISM_LOST.get(size, ("–", None))
+        ok = r.get("status") == "ok"
+        wall = float(r["time_total_s"]) if ok and r.get("time_total_s") else None
+        ratio = f"{peer_s / wall:.1f}x" if peer_s and wall else "–"
+        cert = r.get("certified") in ("True", True)
+        out.append([size, num(r.get("states")), eng, mode, r["status"],
+                    value(r.get("lower")) if cert else "–",
+                    value(r.get("upper")) if cert else "–",
+                    value(r.get("value")) if ok else "–", "yes" if cert else "no",
+                    num(r.get("iterations")), secs(r.get("time_total_s")),
+                    num(r.get("peak_rss_mb"), 0),
+                    f"{peer} {peer_s:g} s" if peer_s else f"{peer} timeout", ratio])
+    return table(["size", "states", "engine", "mode", "status", "lower", "upper", "value",
+                  "certified", "iterations", "wall (s)", "RSS (MB)",
+                  "PRISM-games best (not certified)", "PRISM / symsg"], out)
+
+
 def tictactoe_table() -> str:
     rows = read("tictactoe")
     if rows is None:
@@ -361,6 +397,7 @@ def hybrid_table() -> str:
 
 
 TABLES = {
+    "certified": certified_table,
     "pickplace-paper": lambda: pickplace_table(PAPER_SIZES, True),
     "pickplace-beyond": pickplace_beyond_table,
     "pickplace-lost": lost_table,

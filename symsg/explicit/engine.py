@@ -165,8 +165,11 @@ def model_stats(game: Game, *, timeout: float | None = None,
 
 def solve(game: Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
           timeout: float | None = None, max_memory: int | None = None,
-          max_iterations: int = 1_000_000) -> Result:
-    """Solve ``game`` explicitly (see the module docstring); returns a ``Result``."""
+          max_iterations: int = 1_000_000, check_strategy: bool = False) -> Result:
+    """Solve ``game`` explicitly (see the module docstring); returns a ``Result``.
+
+    ``check_strategy``: also the value of the game with the robot fixed to its strategy,
+    by sound iteration (``stats["strategy_value"]``, ``"strategy_bounds"``)."""
     obj = check_objective(objective)
     deadline = _deadline(timeout)
     graph = build_game_graph(game, deadline=deadline, max_memory=max_memory)
@@ -184,6 +187,17 @@ def solve(game: Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: 
     stats = _stats(graph, product)
     stats.update(sol.counts)
     stats["iterations"] = sol.iterations
+    if check_strategy and sol.choice is not None:
+        t = time.perf_counter()
+        fixed = solve_product(restrict_to(product, robot=sol.choice), obj, epsilon=epsilon,
+                              sound=True, deadline=deadline, max_iterations=max_iterations,
+                              strategies=False)
+        s_lo, s_up = float(fixed.lower[init]), float(fixed.upper[init])
+        if fixed.decided:
+            s_up = s_lo
+        stats.update(strategy_value=(s_lo + s_up) / 2 if np.isfinite(s_up) else s_up,
+                     strategy_bounds=[s_lo, s_up], strategy_certified=fixed.certified)
+        time_s["check"] = time.perf_counter() - t
     stats["time_s"] = time_s
     log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, value, lo, up,
              sol.iterations)

@@ -325,15 +325,27 @@ def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
     return lower, upper, it, cert, follow
 
 
+def check_robot_strategy(ctx: Context, robot_choice, objective: str, epsilon: float,
+                         max_iterations: int) -> dict:
+    """The value of the game with the robot fixed to ``robot_choice`` (the human's best
+    response), by sound iteration: ``{"strategy_value", "strategy_bounds",
+    "strategy_certified"}``. A correct optimal strategy's bounds meet the value's."""
+    fixed = strategy.restricted_guards(ctx, ctx.guards, ir.ROBOT, robot_choice)
+    chk = analyse(ctx, fixed, objective, epsilon=epsilon, sound=True,
+                  max_iterations=max_iterations, times={}, stages={})
+    return {"strategy_value": chk["value"], "strategy_bounds": [chk["lower"], chk["upper"]],
+            "strategy_certified": chk["certified"]}
+
+
 def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
           timeout: float | None = None, max_memory: int | None = None,
           max_iterations: int = 1_000_000, order: str = DEFAULT_ORDER,
-          check_strategy: bool = True, merge: bool = True) -> Result:
+          check_strategy: bool = False, merge: bool = True) -> Result:
     """Solve the game symbolically for ``objective`` at the initial product state.
 
     ``order`` picks the variable order (encoding.ORDERS); ``check_strategy``
-    re-solves the game with the robot's strategy fixed and reports that value
-    as ``stats["strategy_value"]``; ``merge`` as in :func:`build`.
+    re-solves the game with the robot's strategy fixed (:func:`check_robot_strategy`);
+    ``merge`` as in :func:`build`.
     """
     objective = check_objective(objective)
     partial: dict = {}
@@ -358,11 +370,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         stages["strategy"] = robot.node_count
         if check_strategy:
             t0 = time.perf_counter()
-            fixed = strategy.restricted_guards(ctx, ctx.guards, ir.ROBOT, choice[ir.ROBOT])
-            chk = analyse(ctx, fixed, objective, epsilon=epsilon / 10, sound=False,
-                          max_iterations=max_iterations, times={}, stages={},
-                          sweeps="jacobi")
-            stats["strategy_value"] = chk["value"]
+            stats.update(check_robot_strategy(ctx, choice[ir.ROBOT], objective, epsilon,
+                                              max_iterations))
             times["check"] = time.perf_counter() - t0
     except ResourceLimit as exc:
         if not exc.partial:

@@ -124,11 +124,9 @@ class Pipeline:
 
     def _symbolic_check(self, choice, epsilon: float, max_iterations: int) -> None:
         t0 = time.perf_counter()
-        fixed = strategy.restricted_guards(self.ctx, self.ctx.guards, ir.ROBOT, choice[ir.ROBOT])
-        chk = sym_engine.analyse(self.ctx, fixed, self.objective, epsilon=epsilon / 10,
-                                 sound=False, max_iterations=max_iterations, times={}, stages={},
-                                 sweeps="jacobi")
-        self.stats["strategy_value"] = chk["value"]
+        self.stats.update(sym_engine.check_robot_strategy(self.ctx, choice[ir.ROBOT],
+                                                          self.objective, epsilon,
+                                                          max_iterations))
         self.times["check"] = self.times.get("check", 0.0) + time.perf_counter() - t0
 
     def _result(self, engine: str, value, lower, upper, certified, iterations, robot, human):
@@ -144,7 +142,7 @@ class Pipeline:
                       counter_strategy=human)
 
     def finish_decided(self, st: Stage, engine: str, *, epsilon: float = 1e-6,
-                       max_iterations: int = 1_000_000, check_strategy: bool = True) -> Result:
+                       max_iterations: int = 1_000_000, check_strategy: bool = False) -> Result:
         """The initial state was decided by Prob0/Prob1: symbolic strategies, no iteration."""
         t0 = time.perf_counter()
         robot, human, choice = self._symbolic_strategies(st, st.v_decided, self.ctx.guards,
@@ -179,7 +177,7 @@ class Pipeline:
 
     def finish_symbolic(self, st: Stage, engine: str, *, v=None, done: int = 0,
                         epsilon: float, sound: bool, max_iterations: int,
-                        check_strategy: bool = True) -> Result:
+                        check_strategy: bool = False) -> Result:
         """Symbolic iteration (from ``v`` after ``done`` probe iterations), then strategies."""
         ctx = self.ctx
         v = st.v0 if v is None else v
@@ -204,7 +202,7 @@ class Pipeline:
 
     # ------------------------------------------------------------ the hybrid finish
     def finish_hybrid(self, st: Stage, engine: str, *, epsilon: float, sound: bool,
-                      max_iterations: int, check_strategy: bool = True, start=None,
+                      max_iterations: int, check_strategy: bool = False, start=None,
                       done: int = 0) -> Result:
         """Enumerate the maybe states, iterate explicitly, combine the strategies.
 
@@ -247,9 +245,11 @@ class Pipeline:
         if check_strategy:
             t0 = time.perf_counter()
             fixed = local.restrict_player(ir.ROBOT, choice)
-            chk = solve_local(fixed, st, epsilon=epsilon / 10, sound=False, deadline=self.deadline,
+            chk = solve_local(fixed, st, epsilon=epsilon, sound=True, deadline=self.deadline,
                               max_iterations=max_iterations, init=init)
-            self.stats["strategy_value"] = float(chk.lower[init])
+            lo, up = float(chk.lower[init]), float(chk.upper[init])
+            self.stats.update(strategy_value=(lo + up) / 2 if np.isfinite(up) else up,
+                              strategy_bounds=[lo, up], strategy_certified=chk.certified)
             self.times["check"] = time.perf_counter() - t0
         self.stats.update({"maybe_states": num, "hybrid_choices": local.num_choices - 2,
                            "hybrid_transitions": local.num_transitions - 2,
