@@ -27,6 +27,7 @@ from pathlib import Path
 from symsg.errors import InputError, IterationLimit
 from symsg.model import ir
 from symsg.model.solution import DEFAULT_MAX_ITERATIONS, Result, check_objective, check_solve_options
+from symsg.resources import examples_dir
 
 log = logging.getLogger(__name__)
 
@@ -44,13 +45,6 @@ def engine_module(name: str):
     if name not in ENGINES:
         raise InputError(f"unknown engine '{name}': expected one of {', '.join(ENGINES)}")
     return importlib.import_module(ENGINES[name])
-
-
-def examples_dir() -> Path:
-    """The folder of the examples shipped with symsg (installed as package data)."""
-    import symsg.examples
-
-    return Path(symsg.examples.__file__).parent
 
 
 def _domain_name_of(path: Path) -> str | None:

@@ -23,6 +23,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from symsg.errors import ParseError, SemanticError, Span, SymsgError, did_you_mean
+from symsg.resources import lark_parser
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.requirements import SUPPORTED
 from symsg.frontend.source import check_parens, normalize, read_source, tokens_from
@@ -46,10 +47,8 @@ _TERMINAL_NAMES = {
 
 @functools.lru_cache(maxsize=1)
 def _lark() -> Lark:
-    """The parser (built once per process: compiling the LALR table takes ~0.1 s)."""
-    return Lark.open_from_package("symsg.grammar", "pddl.lark", parser="lalr",
-                                  start=["domain", "problem"], propagate_positions=True,
-                                  maybe_placeholders=False)
+    """The parser (built once per process, its tables cached on disk: symsg.resources)."""
+    return lark_parser("pddl.lark", ("domain", "problem"))
 
 
 @functools.lru_cache(maxsize=1)

@@ -21,6 +21,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, VisitError
 
 from symsg.errors import Note, ParseError, Span, SymsgError
+from symsg.resources import lark_parser
 from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEquiv, LEventually, LFalse,
                                   LImplies, LLast, LNext, LNot, LOr, LRelease, LTrue, LUntil,
                                   LWeakNext, LWeakUntil)
@@ -61,10 +62,8 @@ def normalise_text(text: str) -> str:
 
 @functools.lru_cache(maxsize=None)
 def _lark() -> Lark:
-    # Built once per process: the LALR tables are immutable and parsing keeps no state.
-    return Lark.open_from_package("symsg.grammar", "ltlf.lark", parser="lalr",
-                                  start=["spec", "formula_only"], propagate_positions=True,
-                                  maybe_placeholders=False)
+    # Built once per process (tables cached on disk: symsg.resources); parsing keeps no state.
+    return lark_parser("ltlf.lark", ("spec", "formula_only"))
 
 
 @dataclass(frozen=True)
