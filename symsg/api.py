@@ -10,9 +10,8 @@ stage logged with its size and time::
     print(result.value, result.bounds)
     result.strategy.action(state, q)
 
-The domain is found next to the problem unless given: the problem's
-``(:domain NAME)`` matched against ``domain.pddl`` or ``NAME.pddl`` in the
-problem's folder, then against the domains shipped with symsg.
+The domain file is the one given, else found beside the problem
+(:func:`find_domain`, docs/domain-files.md), never elsewhere.
 """
 
 from __future__ import annotations
@@ -20,11 +19,12 @@ from __future__ import annotations
 import importlib
 import logging
 import os
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from symsg.errors import InputError, IterationLimit
+from symsg.errors import InputError, IterationLimit, Note, Span, did_you_mean
 from symsg.model import ir
 from symsg.model.solution import DEFAULT_MAX_ITERATIONS, Result, check_objective, check_solve_options
 from symsg.resources import examples_dir
@@ -47,33 +47,79 @@ def engine_module(name: str):
     return importlib.import_module(ENGINES[name])
 
 
-def _domain_name_of(path: Path) -> str | None:
-    """The ``(define (domain NAME)`` of a PDDL file, by a cheap scan (no full parse)."""
-    import re
+_DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\s+([^\s()]+)", re.IGNORECASE)
+_DOMAIN_REF = re.compile(r"\(\s*:domain\s+([^\s()]+)", re.IGNORECASE)
 
+
+def _uncommented(text: str) -> str:
+    """``text`` with its ``;`` comments blanked out (same length, so offsets still hold)."""
+    return re.sub(r";[^\n]*", lambda m: " " * len(m.group()), text)
+
+
+def _declarations(path: Path) -> list[tuple[str, str]]:
+    """The ``(define (domain|problem NAME)`` headers of a PDDL file, by a cheap scan (no parse)."""
     try:
         text = path.read_text(encoding="utf-8-sig", errors="replace")
     except OSError:
+        return []
+    return [(m.group(1).lower(), m.group(2).lower()) for m in _DEFINE.finditer(_uncommented(text))]
+
+
+def _describe(declared: list[tuple[str, str]]) -> str:
+    if not declared:
+        return "no (define ...) in it"
+    return ", ".join(f"domain '{n}'" if kind == "domain" else f"problem '{n}'" for kind, n in declared)
+
+
+def _domain_ref(prob) -> Span | None:
+    """The span of the name in the problem's ``(:domain NAME)``."""
+    if not prob.source or not prob.path:
         return None
-    m = re.search(r"\(\s*domain\s+([^\s()]+)", text, re.IGNORECASE)
-    return m.group(1).lower() if m else None
+    m = _DOMAIN_REF.search(_uncommented(prob.source))
+    if m is None:
+        return None
+    from symsg.frontend.source import LineIndex
+
+    return LineIndex(prob.source).span(prob.path, m.start(1), m.end(1))
 
 
-def find_domain(problem_path: Path, domain_name: str) -> Path:
-    """Where the problem's domain lives (see module docstring)."""
+def find_domain(problem_path: Path, prob) -> Path:
+    """The domain file of a problem found without ``--domain`` (docs/domain-files.md).
+
+    ``domain.pddl`` in the problem's folder if it is there; else the one ``.pddl``
+    file of that folder that defines the problem's domain. None or several is an
+    InputError at the problem's ``(:domain ...)`` naming the files seen. Nothing
+    outside the problem's folder is ever read.
+    """
     folder = problem_path.parent
-    for cand in (folder / "domain.pddl", folder / f"{domain_name}.pddl"):
-        if cand.is_file() and _domain_name_of(cand) == domain_name.lower():
-            return cand
+    name = prob.domain_name
+    default = folder / "domain.pddl"
+    if default.is_file() and default.resolve() != problem_path.resolve():
+        return default
+    seen, matches, names = [], [], []
     for cand in sorted(folder.glob("*.pddl")):
-        if cand != problem_path and _domain_name_of(cand) == domain_name.lower():
-            return cand
-    for cand in sorted(examples_dir().glob("*/domain.pddl")):
-        if _domain_name_of(cand) == domain_name.lower():
-            return cand
-    raise InputError(f"cannot find the domain '{domain_name}' of {problem_path}: looked for "
-                     f"domain.pddl and {domain_name}.pddl next to it and in symsg's examples")\
-        .with_help("give it with --domain FILE")
+        if not cand.is_file() or cand.resolve() == problem_path.resolve():
+            continue
+        declared = _declarations(cand)
+        names += [n for kind, n in declared if kind == "domain"]
+        if ("domain", name) in declared:
+            matches.append(cand)
+        seen.append(f"{cand.name} ({_describe(declared)})")
+    if len(matches) == 1:
+        return matches[0]
+    where = str(folder) if str(folder) not in ("", ".") else "the current folder"
+    if matches:
+        msg = (f"{len(matches)} files beside the problem define its domain '{name}' "
+               f"({', '.join(m.name for m in matches)}): which one is meant is not clear")
+    else:
+        msg = f"no file beside the problem defines its domain '{name}'"
+    err = InputError(msg, _domain_ref(prob), source=prob.source)
+    err.notes.append(Note("note", f"looked in {where}: no domain.pddl; "
+                                  + (f"seen: {'; '.join(seen)}" if seen else "no other .pddl file")))
+    close = did_you_mean(name, names) if not matches else None
+    if close:
+        err.with_help(f"did you mean '{close}'? (a domain file beside the problem defines it)")
+    raise err.with_help("give the domain file with --domain FILE")
 
 
 @dataclass
@@ -212,13 +258,15 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
     from symsg.frontend import pddl_parser
 
     prob = pddl_parser.read_problem(str(ppath))
-    dpath = Path(domain) if domain is not None else find_domain(ppath, prob.domain_name)
-    if not dpath.is_file():
-        raise InputError(f"no such domain file: {dpath}")
-    dom = pddl_parser.read_domain(str(dpath))
-    if dom.name != prob.domain_name:
-        raise InputError(f"{ppath} is a problem of domain '{prob.domain_name}', but {dpath} "
-                         f"defines domain '{dom.name}'")
+    if domain is not None:
+        dpath = Path(domain)
+        if dpath.is_dir():
+            raise InputError(f"the domain file {dpath} is a folder")
+        if not dpath.is_file():
+            raise InputError(f"no such domain file: {dpath}")
+    else:
+        dpath = find_domain(ppath, prob)
+    dom = _read_domain_of(dpath, prob)
     sp = None
     if spec is not None:
         from symsg.logic.spec import read_spec
@@ -234,6 +282,30 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
              len(prob.objects), times["parse"])
     paths = {"problem": str(ppath), "domain": str(dpath), "spec": str(spec) if spec else None}
     return Problem(dom, prob, sp, paths, turns, times)
+
+
+def _read_domain_of(dpath: Path, prob):
+    """Parse ``dpath`` and check that it defines the problem's domain (else say what it defines)."""
+    from symsg.frontend import pddl_parser
+
+    try:
+        empty = not _uncommented(dpath.read_text(encoding="utf-8-sig", errors="replace")).strip()
+    except OSError as e:
+        raise InputError(f"cannot read the domain file {dpath}: {e.strerror or e}") from None
+    if empty:
+        raise InputError(f"the domain file {dpath} is empty", _domain_ref(prob),
+                         source=prob.source).with_help(
+            f"it should hold (define (domain {prob.domain_name}) ...), or give another file "
+            "with --domain FILE")
+    dom = pddl_parser.read_domain(str(dpath))
+    if dom.name != prob.domain_name:
+        err = InputError(f"this problem is of domain '{prob.domain_name}', but {dpath} defines "
+                         f"domain '{dom.name}'", _domain_ref(prob), source=prob.source)
+        if did_you_mean(prob.domain_name, [dom.name]):
+            err.with_help(f"did you mean '{dom.name}'?")
+        raise err.with_help("correct the problem's (:domain ...), or give the domain file "
+                            "with --domain FILE")
+    return dom
 
 
 def demo_paths() -> tuple[Path, Path]:
