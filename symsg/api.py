@@ -144,7 +144,20 @@ class Problem:
         log.info("grounded: %d variables, %d ground actions in %.3f s",
                  len(game.variables), len(game.actions), dt)
         return Game(game, engine, dict(self.time_s, ground=dt), metric=self.problem.metric,
-                    source=getattr(self.problem, "source", None))
+                    source=getattr(self.problem, "source", None), task=self.task())
+
+    def task(self) -> dict:
+        """What a strategy file records it was computed for (besides the game's fingerprint)."""
+        from symsg.logic.printer import to_text
+
+        t = self.turns or self.problem.turns
+        turns = None
+        if t is not None:
+            turns = " ".join([t.kind, *map(str, t.params), f"first={t.first}"]
+                             + (["pass-when-stuck"] if t.pass_when_stuck else []))
+        return {"problem": self.problem.name, "domain": self.domain.name,
+                "spec": to_text(self.spec.formula) if self.spec is not None else "F(goal)",
+                "turns": turns}
 
 
 @dataclass
@@ -156,6 +169,7 @@ class Game:
     time_s: dict = field(default_factory=dict)
     metric: object | None = None     # the problem's :metric (pddl_ast.Metric), for checks
     source: str | None = None        # the problem file's text, for diagnostics
+    task: dict = field(default_factory=dict)   # Problem.task(), recorded in strategy files
 
     @property
     def warnings(self) -> list:
@@ -196,29 +210,23 @@ class Game:
         return res
 
     def save_strategy(self, result: Result, path: str | os.PathLike, format: str = "json") -> None:
-        """Write ``result.strategy`` to ``path``: "json" (per state), "dot", or "dd" (any size)."""
-        import json
+        """Write ``result.strategy`` to ``path`` (docs/strategy-format.md): "json" (the states
+        where the robot has a real choice), "dot" (a picture), or "dd" (any size; symbolic and
+        hybrid engines). The file is replaced only once it is complete."""
+        from symsg.io.strategy_file import write_strategy
 
-        from symsg.io import strategy_file as sf
-
-        if result.strategy is None:
-            raise InputError("the result has no strategy to save")
-        if format == "dot":
-            text = sf.strategy_to_dot(self.ir, result.strategy)
-        elif format in ("json", "dd"):
-            conv = sf.strategy_to_json if format == "json" else sf.strategy_to_dd
-            value = result.value if result.value == result.value and abs(result.value) != float("inf") \
-                else str(result.value)
-            text = json.dumps(conv(self.ir, result.strategy, objective=result.objective, value=value))
-        else:
-            raise InputError(f"unknown strategy format '{format}': expected json, dot or dd")
-        Path(path).write_text(text, encoding="utf-8")
+        value = result.value
+        if value != value or value in (float("inf"), float("-inf")):
+            value = str(value)
+        write_strategy(self.ir, result.strategy, path, format, objective=result.objective,
+                       value=value, task=self.task)
 
     def load_strategy(self, path: str | os.PathLike):
-        """A strategy saved by :meth:`save_strategy` (json or dd), with ``action(state, q)``."""
+        """A strategy saved by :meth:`save_strategy` (json or dd), with ``action(state, q)``;
+        an InputError if it was computed for another problem, task or turn model."""
         from symsg.io.strategy_file import load_strategy
 
-        return load_strategy(self.ir, str(path))
+        return load_strategy(self.ir, str(path), self.task)
 
     def initial_state(self) -> tuple[tuple[int, ...], int]:
         """The initial product state ``(state, q)`` to query a strategy with."""

@@ -149,8 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "then ends with exit code 3 and the bounds reached (default 1000000)")
     p.add_argument("--strategy", metavar="FILE", help="write the robot's strategy to FILE")
     p.add_argument("--strategy-format", choices=["json", "dot", "dd"], default="json",
-                   help="json: one entry per state; dot: a graph (small models); dd: the "
-                        "strategy's decision diagram (any size, symbolic engine)")
+                   help="json: one entry per state where the robot has a choice; dot: a graph "
+                        "(small models); dd: the strategy's decision diagram (any size; "
+                        "symbolic, hybrid and auto engines); see docs/strategy-format.md")
     p.add_argument("--max-memory", metavar="SIZE", help="memory limit, e.g. 8G or 80%% (default 80%%)")
     p.add_argument("--timeout", metavar="S", type=float, help="time limit in seconds")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -258,12 +259,25 @@ class _Deadline:
         return False
 
 
+def _check_strategy_target(args, engine: str) -> None:
+    """Refuse an unwritable --strategy path or an impossible format before solving."""
+    if not getattr(args, "strategy", None):
+        return
+    from symsg.io.strategy_file import check_target
+
+    check_target(args.strategy)
+    if args.strategy_format == "dd" and engine == "explicit":
+        raise UsageError("--strategy-format dd needs a symbolic strategy: use --engine auto, "
+                         "symbolic or hybrid, or --strategy-format json")
+
+
 # ---------------------------------------------------------------- commands
 
 def cmd_solve(args, *, demo: bool = False) -> int:
     import symsg.api as api
 
     t0 = time.perf_counter()
+    _check_strategy_target(args, getattr(args, "engine", api.DEFAULT_ENGINE))
     if demo:
         prob_path, spec_path = api.demo_paths()
         problem = api.load(prob_path, spec_path)
@@ -281,20 +295,9 @@ def cmd_solve(args, *, demo: bool = False) -> int:
                          max_iterations=getattr(args, "max_iterations", 1_000_000))
     strategy_written = None
     if getattr(args, "strategy", None):
-        from symsg.io.strategy_file import strategy_to_dd, strategy_to_dot, strategy_to_json
-
-        if res.strategy is None:
-            raise InputError("this engine produced no strategy to write")
-        if args.strategy_format == "dot":
-            text = strategy_to_dot(game.ir, res.strategy)
-        elif args.strategy_format == "dd":
-            text = json.dumps(strategy_to_dd(game.ir, res.strategy, objective=res.objective,
-                                             value=_num(res.value)))
-        else:
-            text = json.dumps(strategy_to_json(game.ir, res.strategy, objective=res.objective,
-                                               value=_num(res.value)), indent=1)
-        with open(args.strategy, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        t_write = time.perf_counter()
+        game.save_strategy(res, args.strategy, args.strategy_format)
+        res.time_s["write"] = time.perf_counter() - t_write
         strategy_written = args.strategy
     total = time.perf_counter() - t0
     out = {
@@ -402,14 +405,13 @@ def cmd_dfa(args) -> int:
 
 def cmd_simulate(args) -> int:
     from symsg import simulate as simmod
-    from symsg.io.strategy_file import load_strategy
 
     problem = _load(args)
     game = problem.build("explicit")
     _print_warnings(game, args.quiet)
     ir = game.ir
     rng = random.Random(args.seed)
-    robot = load_strategy(ir, args.strategy) if args.strategy else None
+    robot = game.load_strategy(args.strategy) if args.strategy else None
     if robot is None and args.human != "adversarial":
         raise UsageError("symsg simulate: --strategy FILE is needed (write one with "
                          "symsg solve ... --strategy FILE)")

@@ -1,45 +1,163 @@
-"""Strategy files: the robot's memoryless strategy on the product, as JSON or DOT.
+"""Strategy files: the robot's memoryless strategy on the product, as JSON, DOT or a DD.
 
-JSON format (``"format": "symsg-strategy/1"``)::
+The formats are documented for users in docs/strategy-format.md; in short:
 
-    {"format": "symsg-strategy/1", "game": NAME, "objective": "pmax", "value": 0.81,
-     "variables": ["turn", "rloc", ...],
-     "entries": [{"state": {"turn": "robot", "rloc": "l2", ...}, "q": 0, "action": "move r l2 l3"}, ...]}
+- ``symsg-strategy/2`` (JSON): a header (``task``, ``fingerprint``, ``objective``,
+  ``value``, ``variables``) and ``entries``, one per product state where the robot
+  moves, has more than one enabled action and the task is not yet accepted:
+  ``{"state": [value names in the order of "variables"], "q": automaton state,
+  "action": name}``. A robot state without an entry has exactly one enabled
+  action, which is what the strategy plays there.
+- ``symsg-strategy-dd/2``: the same header, and the choice ADD as node arrays
+  (``var``, ``low``, ``high``, ``value``, ``root``; ``var = -1`` at a leaf), the
+  binary encoding (the DD variable of each bit of each IR variable and of the
+  automaton state, most significant first) and ``actions`` (leaf ``k`` means
+  ``actions[k-1]``, leaf 0 no choice). A strategy of the hybrid engine adds
+  ``overrides``: the explicitly solved states (value indices, then ``q``) with
+  the index of their action, which take precedence over the diagram. Its size is
+  that of the diagram, not of the state space.
+- DOT: a picture of a small strategy, not read back.
 
-States are written by value *names*, so a file stays readable and survives a
-change of the engine's internal numbering; loading maps them back onto the
-IR's value indices and fails clearly when the file does not fit the game.
+``task`` names what the strategy was computed for (problem, domain, spec, turn
+model, objective) and ``fingerprint`` is a digest of the ground game (variables,
+initial state, actions with their guards and outcomes, automaton): a strategy
+is only ever read back for the game with the same fingerprint, so that
+``simulate`` never plays a strategy of another problem, task or turn model.
 
-For models too large to list state by state, the symbolic engine's strategy is
-written as a decision diagram (``--strategy-format dd``,
-``"format": "symsg-strategy-dd/1"``): the strategy ADD's nodes as arrays
-(``var``, ``low``, ``high``, ``value``, ``root``; ``var = -1`` for a leaf), the
-binary encoding (for each IR variable the DD variable of each bit, most
-significant first, value index in binary; the automaton state's bits likewise),
-and the action list (leaf ``k`` means action ``k-1``, leaf 0 no choice). Its
-size is that of the diagram, not of the state space.
+Files are written to a temporary file beside the target and renamed over it
+when complete: an interrupted write never leaves a truncated strategy.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import os
+import tempfile
+from pathlib import Path
 
 from symsg.errors import InputError
-from symsg.model.ir import Game
+from symsg.model.ir import ROBOT, Game, evaluate
 
-FORMAT = "symsg-strategy/1"
-MAX_JSON_ENTRIES = 2_000_000
+FORMAT = "symsg-strategy/2"
+DD_FORMAT = "symsg-strategy-dd/2"
+FORMATS = ("json", "dot", "dd")
 
 
-def strategy_to_json(game: Game, strategy, *, objective: str, value: float) -> dict:
-    entries = []
+def fingerprint(game: Game) -> str:
+    """A digest of the ground game: equal for the same problem, task and turn model."""
+    parts = (game.variables, game.initial, game.turn_var, game.actions, game.automaton.num_states,
+             game.automaton.initial, sorted(game.automaton.accepting), game.automaton.transitions)
+    return hashlib.sha256(repr(parts).encode("utf-8")).hexdigest()[:32]
+
+
+def _header(game: Game, fmt: str, *, objective: str, value, task: dict | None) -> dict:
+    return {"format": fmt, "game": game.name, "task": dict(task or {}, objective=objective),
+            "fingerprint": fingerprint(game), "objective": objective, "value": value,
+            "variables": [v.name for v in game.variables]}
+
+
+# ---------------------------------------------------------------- writing
+
+def check_target(path: str | os.PathLike, flag: str = "--strategy") -> None:
+    """Raise InputError now (before a long solve) if ``path`` cannot be written later."""
+    p = Path(path)
+    if str(path) == "" or p.is_dir():
+        raise InputError(f"{flag} {path}: is a folder; give a file name")
+    folder = p.parent if str(p.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError(f"{flag} {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise InputError(f"{flag} {path}: not writable")
+
+
+def _mode_for(path: Path) -> int:
+    """The permissions a plain ``open(path, "w")`` would give (mkstemp's are private)."""
+    try:
+        return path.stat().st_mode & 0o777
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
+def write_atomic(path: str | os.PathLike, chunks) -> None:
+    """Write the text ``chunks`` to ``path`` through a temporary file renamed over it."""
+    p = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=str(p.parent or "."))
+    try:
+        os.chmod(tmp, _mode_for(p))
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            for chunk in chunks:
+                fh.write(chunk)
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def write_strategy(game: Game, strategy, path: str | os.PathLike, fmt: str = "json", *,
+                   objective: str, value, task: dict | None = None) -> None:
+    """Write ``strategy`` to ``path`` in ``fmt`` (json, dot or dd), atomically."""
+    if strategy is None:
+        raise InputError("there is no strategy to write")
+    if fmt == "json":
+        chunks = json_chunks(game, strategy, objective=objective, value=value, task=task)
+    elif fmt == "dd":
+        chunks = [json.dumps(strategy_to_dd(game, strategy, objective=objective, value=value,
+                                            task=task))]
+    elif fmt == "dot":
+        chunks = [strategy_to_dot(game, strategy)]
+    else:
+        raise InputError(f"unknown strategy format '{fmt}': expected one of {', '.join(FORMATS)}")
+    try:
+        write_atomic(path, chunks)
+    except OSError as e:
+        raise InputError(f"cannot write the strategy to {path}: {e.strerror or e}") from None
+
+
+def _choice_filter(game: Game):
+    """``f(state) -> bool``: does the robot have more than one enabled action in ``state``?"""
+    robot = [a.guard for a in game.actions if a.player == ROBOT]
+
+    def real_choice(state) -> bool:
+        seen = 0
+        for g in robot:
+            if evaluate(g, state):
+                seen += 1
+                if seen > 1:
+                    return True
+        return False
+    return real_choice
+
+
+def json_entries(game: Game, strategy):
+    """``(value names, q, action)`` of every state where the robot has a real choice."""
+    real_choice = _choice_filter(game)
+    values = [v.values for v in game.variables]
     for state, q, action in strategy.items():
-        if len(entries) >= MAX_JSON_ENTRIES:
-            raise InputError(f"the strategy has more than {MAX_JSON_ENTRIES} entries: too large "
-                             "for a JSON file: use --strategy-format dd (symbolic engine)")
-        entries.append({"state": game.describe_state(state), "q": int(q), "action": action})
-    return {"format": FORMAT, "game": game.name, "objective": objective,
-            "value": value, "variables": [v.name for v in game.variables], "entries": entries}
+        if real_choice(state):
+            yield [vals[x] for vals, x in zip(values, state)], int(q), action
+
+
+def json_chunks(game: Game, strategy, *, objective: str, value, task: dict | None = None):
+    """The JSON file as text pieces, one line per entry (big strategies never sit in memory)."""
+    head = json.dumps(_header(game, FORMAT, objective=objective, value=value, task=task))
+    yield head[:-1] + ',\n "entries": ['
+    sep = "\n  "
+    for names, q, action in json_entries(game, strategy):
+        yield sep + json.dumps({"state": names, "q": q, "action": action})
+        sep = ",\n  "
+    yield "\n ]}\n"
+
+
+def strategy_to_json(game: Game, strategy, *, objective: str, value, task: dict | None = None) -> dict:
+    """The JSON file's content as a dict (see the module docstring)."""
+    return json.loads("".join(json_chunks(game, strategy, objective=objective, value=value,
+                                          task=task)))
 
 
 def strategy_to_dot(game: Game, strategy) -> str:
@@ -53,28 +171,49 @@ def strategy_to_dot(game: Game, strategy) -> str:
     return "\n".join(lines) + "\n"
 
 
-def strategy_to_dd(game: Game, strategy, *, objective: str, value: float) -> dict:
-    """The DD file of a symbolic strategy (see the module docstring)."""
-    if not (hasattr(strategy, "add") and hasattr(strategy, "ctx")):
-        raise InputError("--strategy-format dd needs a strategy from the symbolic engine "
-                         "(--engine symbolic)")
+def supports_dd(strategy) -> bool:
+    """Can ``strategy`` be written as a DD file (symbolic or hybrid engine)?"""
+    base = getattr(strategy, "symbolic", strategy)
+    return hasattr(base, "add") and hasattr(base, "ctx")
+
+
+def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | None = None) -> dict:
+    """The DD file of a symbolic or hybrid strategy (see the module docstring)."""
+    if not supports_dd(strategy):
+        raise InputError("--strategy-format dd needs a strategy of the symbolic, hybrid or auto "
+                         "engine (this one is explicit)")
     from symsg.dd.arrays import export
 
-    nodes = export(strategy.add)
-    enc = strategy.ctx.enc
+    symbolic = getattr(strategy, "symbolic", strategy)
+    nodes = export(symbolic.add)
+    enc = symbolic.ctx.enc
     names = [a.name for a in game.actions] + ["<deadlock>"]
-    return {"format": DD_FORMAT, "game": game.name, "objective": objective, "value": value,
-            "variables": [v.name for v in game.variables],
-            "encoding": {"state_bits": [list(enc.bits[i].cur) for i in range(len(game.variables))],
-                         "automaton_bits": list(enc.qbits)},
-            "actions": names,
-            "nodes": {"var": nodes.var.tolist(), "low": nodes.low.tolist(),
-                      "high": nodes.high.tolist(), "value": nodes.value.tolist(),
-                      "root": int(nodes.root)}}
+    out = _header(game, DD_FORMAT, objective=objective, value=value, task=task)
+    out.update({
+        "encoding": {"state_bits": [list(enc.bits[i].cur) for i in range(len(game.variables))],
+                     "automaton_bits": list(enc.qbits)},
+        "actions": names,
+        "nodes": {"var": nodes.var.tolist(), "low": nodes.low.tolist(),
+                  "high": nodes.high.tolist(), "value": nodes.value.tolist(),
+                  "root": int(nodes.root)}})
+    if symbolic is not strategy:              # hybrid: the explicitly solved states
+        index = {n: k for k, n in enumerate(names)}
+        rows = [[*map(int, s), int(q), index[a]] for s, q, a in _hybrid_local(strategy)]
+        out["overrides"] = rows
+    return out
 
 
-DD_FORMAT = "symsg-strategy-dd/1"
+def _hybrid_local(strategy):
+    """(state, q, action) of the hybrid strategy's explicitly solved robot states."""
+    import numpy as np
 
+    local = strategy.local
+    for i in np.flatnonzero(local.owner[:local.num_maybe] == strategy.player):
+        state, q = strategy.space.state(int(i))
+        yield state, q, local.action_name(int(strategy.choice[i]))
+
+
+# ---------------------------------------------------------------- reading
 
 class DDStrategy:
     """A strategy read from a DD file: evaluated by walking the node arrays."""
@@ -86,6 +225,7 @@ class DDStrategy:
         n = data["nodes"]
         self.var, self.low, self.high, self.value = n["var"], n["low"], n["high"], n["value"]
         self.root = n["root"]
+        self.overrides = {(tuple(r[:-2]), int(r[-2])): int(r[-1]) for r in data.get("overrides", [])}
 
     def _assignment(self, state, q) -> dict[int, int]:
         a: dict[int, int] = {}
@@ -95,6 +235,9 @@ class DDStrategy:
         return a
 
     def action(self, state, q):
+        k = self.overrides.get((tuple(state), int(q)))
+        if k is not None:
+            return self.actions[k]
         a = self._assignment(state, q)
         k = self.root
         while self.var[k] >= 0:
@@ -107,45 +250,80 @@ class DDStrategy:
 
 
 class TableStrategy:
-    """A strategy read from a file: a lookup table ``(state, q) -> action name``."""
+    """A strategy read from a JSON file: ``(state, q) -> action name``; where the robot has
+    a single enabled action the file has no entry and that action is played."""
 
-    def __init__(self, table: dict[tuple[tuple[int, ...], int], str]):
+    def __init__(self, game: Game, table: dict[tuple[tuple[int, ...], int], str]):
         self.table = table
+        self._robot = [a for a in game.actions if a.player == ROBOT]
 
     def action(self, state, q):
-        return self.table.get((tuple(state), int(q)))
+        name = self.table.get((tuple(state), int(q)))
+        if name is not None:
+            return name
+        enabled = [a for a in self._robot if evaluate(a.guard, state)]
+        return enabled[0].name if len(enabled) == 1 else None
 
     def items(self):
         for (s, q), a in self.table.items():
             yield s, q, a
 
 
-def load_strategy(game: Game, path: str):
+def _read_json(path: str) -> dict:
     try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
+        with open(path, "rb") as fh:
+            raw = fh.read()
+    except IsADirectoryError:
+        raise InputError(f"the strategy file {path} is a folder") from None
     except OSError as e:
-        raise InputError(f"cannot read strategy file {path}: {e.strerror}") from None
+        raise InputError(f"cannot read the strategy file {path}: {e.strerror or e}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise InputError(f"{path} is not a symsg strategy file (not text: byte 0x{raw[e.start]:02x} "
+                         f"at offset {e.start})").with_help(
+            "write one with symsg solve ... --strategy FILE") from None
+    try:
+        return json.loads(text)
     except json.JSONDecodeError as e:
-        raise InputError(f"{path}:{e.lineno}:{e.colno}: not a JSON strategy file: {e.msg}") from None
-    if not isinstance(data, dict) or data.get("format") not in (FORMAT, DD_FORMAT):
-        raise InputError(f"{path} is not a symsg strategy file (expected \"format\": \"{FORMAT}\" "
-                         f"or \"{DD_FORMAT}\")")
-    names = [v.name for v in game.variables]
-    if data.get("variables") != names:
-        raise InputError(f"{path} was written for another game (its variables differ from this "
-                         "problem's): solve the problem again with --strategy")
-    if data["format"] == DD_FORMAT:
-        try:
+        raise InputError(f"{path}:{e.lineno}:{e.colno}: not a symsg strategy file: {e.msg}") from None
+
+
+def _check_task(game: Game, data: dict, path: str, task: dict | None) -> None:
+    if data.get("fingerprint") == fingerprint(game):
+        return
+    theirs = data.get("task") or {}
+    diffs = [f"{k} '{theirs.get(k)}' (here: '{v}')" for k, v in (task or {}).items()
+             if k in theirs and theirs.get(k) != v]
+    what = "; ".join(diffs) if diffs else "the ground game differs (domain, initial state, turn " \
+                                         "model or task)"
+    raise InputError(f"{path} holds a strategy for another task: {what}").with_help(
+        "solve this problem again with --strategy FILE")
+
+
+def load_strategy(game: Game, path: str, task: dict | None = None):
+    """A strategy file read back for ``game`` (json or dd); InputError if it is for another game.
+
+    ``task`` (the fields of the file's ``task`` to compare, e.g. problem and spec) only
+    makes the message say what differs; the check itself is the fingerprint.
+    """
+    data = _read_json(path)
+    fmt = data.get("format") if isinstance(data, dict) else None
+    if fmt not in (FORMAT, DD_FORMAT):
+        old = isinstance(fmt, str) and fmt.startswith("symsg-strategy")
+        raise InputError(f"{path} is not a symsg strategy file of this version (expected "
+                         f"\"format\": \"{FORMAT}\" or \"{DD_FORMAT}\", found {json.dumps(fmt)})"
+                         ).with_help("solve the problem again with --strategy FILE" if old else
+                                     "write one with symsg solve ... --strategy FILE")
+    _check_task(game, data, path, task)
+    try:
+        if fmt == DD_FORMAT:
             return DDStrategy(data)
-        except (KeyError, TypeError):
-            raise InputError(f"{path}: a damaged DD strategy file") from None
-    index = [{val: i for i, val in enumerate(v.values)} for v in game.variables]
-    table = {}
-    for k, e in enumerate(data.get("entries", [])):
-        try:
-            st = tuple(index[i][e["state"][n]] for i, n in enumerate(names))
+        index = [{val: i for i, val in enumerate(v.values)} for v in game.variables]
+        table = {}
+        for e in data["entries"]:
+            st = tuple(ix[name] for ix, name in zip(index, e["state"], strict=True))
             table[(st, int(e["q"]))] = str(e["action"])
-        except (KeyError, TypeError, ValueError):
-            raise InputError(f"{path}: entry {k} does not describe a state of this game") from None
-    return TableStrategy(table)
+    except (KeyError, TypeError, ValueError, IndexError):
+        raise InputError(f"{path}: a damaged strategy file") from None
+    return TableStrategy(game, table)
