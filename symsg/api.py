@@ -27,6 +27,7 @@ from pathlib import Path
 from symsg.errors import InputError, IterationLimit, Note, Span, did_you_mean
 from symsg.model import ir
 from symsg.model.solution import DEFAULT_MAX_ITERATIONS, Result, check_objective, check_solve_options
+from symsg.progress import report
 from symsg.resources import examples_dir
 
 log = logging.getLogger(__name__)
@@ -139,6 +140,7 @@ class Problem:
 
         engine_module(engine)  # fail early on an unknown engine
         t = time.perf_counter()
+        report("ground")
         game = build_game(self.domain, self.problem, self.spec, self.turns)
         dt = time.perf_counter() - t
         log.info("grounded: %d variables, %d ground actions in %.3f s",
@@ -215,6 +217,7 @@ class Game:
         hybrid engines). The file is replaced only once it is complete."""
         from symsg.io.strategy_file import write_strategy
 
+        report("write")
         value = result.value
         if value != value or value in (float("inf"), float("-inf")):
             value = str(value)
@@ -260,6 +263,7 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
     """
     times: dict[str, float] = {}
     t = time.perf_counter()
+    report("parse")
     ppath = Path(problem)
     if not ppath.is_file():
         raise InputError(f"no such problem file: {ppath}")

@@ -20,6 +20,7 @@ import sys
 import time
 
 from symsg.errors import InputError, MemoryLimit, ResourceLimit, SymsgError, TimeLimit
+from symsg.limits import Deadline, MemoryCap
 
 EXAMPLES = {
     "solve": "symsg solve examples/arch/problem.pddl examples/arch/spec.ltlf",
@@ -45,19 +46,42 @@ def _fmt(prog_help: str, example: str) -> str:
 
 
 def parse_size(text: str) -> int:
-    """``4G``, ``500M``, ``80%`` (of the machine's RAM) or bytes -> bytes."""
-    t = text.strip().upper()
+    """``4G``, ``500M``, ``80%`` (of the machine's RAM) or bytes -> bytes (positive)."""
+    t = str(text).strip().upper()
     try:
         if t.endswith("%"):
-            return int(float(t[:-1]) / 100 * total_memory())
-        mult = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
-        if t and t[-1] == "B":
-            t = t[:-1]
-        if t and t[-1] in mult:
-            return int(float(t[:-1]) * mult[t[-1]])
-        return int(float(t))
+            size = float(t[:-1]) / 100 * total_memory()
+        else:
+            mult = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
+            if t and t[-1] == "B":
+                t = t[:-1]
+            size = float(t[:-1]) * mult[t[-1]] if t and t[-1] in mult else float(t)
+        if not (math.isfinite(size) and size >= 1):
+            raise ValueError
+        return int(size)
+    except (ValueError, OverflowError):
+        raise UsageError(f"--max-memory: cannot read '{text}' as a positive size (e.g. 4G, "
+                         "500M, 80%)") from None
+
+
+def _size_arg(text: str) -> str:
+    """argparse type of --max-memory: validated now, converted by parse_size where used."""
+    try:
+        parse_size(text)
+    except UsageError as e:
+        raise argparse.ArgumentTypeError(e.message.split(": ", 1)[1]) from None
+    return text
+
+
+def _seconds_arg(text: str) -> float:
+    """argparse type of --timeout: a positive, finite number of seconds."""
+    try:
+        value = float(text)
     except ValueError:
-        raise UsageError(f"--max-memory: cannot read '{text}' as a size (e.g. 4G, 500M, 80%)") from None
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, not '{text}'")
+    return value
 
 
 def _epsilon(text: str) -> float:
@@ -152,17 +176,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="json: one entry per state where the robot has a choice; dot: a graph "
                         "(small models); dd: the strategy's decision diagram (any size; "
                         "symbolic, hybrid and auto engines); see docs/strategy-format.md")
-    p.add_argument("--max-memory", metavar="SIZE", help="memory limit, e.g. 8G or 80%% (default 80%%)")
-    p.add_argument("--timeout", metavar="S", type=float, help="time limit in seconds")
+    p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
+                   help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM "
+                        "(default: none; the engines size themselves to the free memory)")
+    p.add_argument("--timeout", metavar="S", type=_seconds_arg,
+                   help="time limit in seconds for the whole command (exit code 3 when hit)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
 
     p = add("info", "Model statistics (states, choices, transitions, ...), no solving.")
     _common(p)
     _engine_arg(p)
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--timeout", metavar="S", type=float)
-    p.add_argument("--max-memory", metavar="SIZE")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--timeout", metavar="S", type=_seconds_arg,
+                   help="time limit in seconds (exit code 3 when hit)")
+    p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
+                   help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM")
     _verbosity(p)
 
     p = add("demo", "Solve the shipped arch example (paper section II).")
@@ -237,26 +266,8 @@ def _num(x):
     return x
 
 
-class _Deadline:
-    """A wall-clock guard around a whole command: SIGALRM raises TimeLimit between bytecodes."""
-
-    def __init__(self, seconds: float | None):
-        self.seconds = seconds
-
-    def __enter__(self):
-        if self.seconds and hasattr(signal, "SIGALRM"):
-            def fire(signum, frame):
-                raise TimeLimit(f"time limit of {self.seconds:g} s reached")
-            self._old = signal.signal(signal.SIGALRM, fire)
-            # the engines check the deadline themselves; this is the backstop
-            signal.setitimer(signal.ITIMER_REAL, self.seconds * 1.05 + 1.0)
-        return self
-
-    def __exit__(self, *exc):
-        if self.seconds and hasattr(signal, "SIGALRM"):
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, self._old)
-        return False
+# the whole command runs under symsg.limits.Deadline (main); inside a command it is a no-op
+_Deadline = Deadline
 
 
 def _check_strategy_target(args, engine: str) -> None:
@@ -455,56 +466,135 @@ COMMANDS = {"solve": cmd_solve, "info": cmd_info, "export": cmd_export, "dfa": c
             "simulate": cmd_simulate}
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    debug = "--debug" in argv
-    try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        _setup_logging(args)
-        from symsg import progress
+def _preload(args) -> None:
+    """Import what a command needs before the memory cap (their mappings are not the run's)."""
+    if args.command in ("solve", "info", "demo"):
+        import importlib
 
-        bar = progress.attach(not getattr(args, "quiet", False)
-                              and args.command in ("solve", "info", "demo", "export"))
-        try:
+        import symsg.api as api
+
+        for name in ("numpy", "unicodedata", "symsg.frontend.pddl_parser", "symsg.frontend.pddl_check",
+                     "symsg.logic.spec", "symsg.logic.dfa", "symsg.model.build",
+                     "symsg.io.strategy_file"):
+            importlib.import_module(name)
+        api.engine_module(getattr(args, "engine", api.DEFAULT_ENGINE))
+
+
+def _limit_report(e: ResourceLimit, phase: str | None, want_json: bool) -> None:
+    kind = "memory" if isinstance(e, MemoryLimit) else "time" if isinstance(e, TimeLimit) else None
+    where = f" (during {phase})" if phase and "during" not in e.message else ""
+    print(f"symsg: resource limit{f' ({kind} limit)' if kind else ''}: {e.message}{where}",
+          file=sys.stderr)
+    partial = {k: _num(v) for k, v in (e.partial or {}).items()}
+    if partial:
+        print("symsg: partial result: " + json.dumps(partial, default=str), file=sys.stderr)
+    if want_json:
+        print(json.dumps({"status": "resource-limit", "error": "resource-limit", "limit": kind,
+                          "message": e.message, "phase": phase, **partial}, default=str))
+
+
+def _run(argv: list[str], state: dict) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    state["json"] = bool(getattr(args, "json", False))
+    _setup_logging(args)
+    from symsg import progress
+
+    mode = progress.mode_for(quiet=getattr(args, "quiet", False),
+                             verbose=getattr(args, "verbose", 0),
+                             long_running=args.command in ("solve", "info", "demo", "export"))
+    state["progress"] = tracker = progress.attach(mode)
+    try:
+        timeout = getattr(args, "timeout", None)
+        max_mem = parse_size(args.max_memory) if getattr(args, "max_memory", None) else None
+        state["max_memory"] = max_mem
+        if max_mem:
+            _preload(args)
+        with Deadline(timeout), MemoryCap(max_mem):
             if args.command == "demo":
                 return cmd_solve(args, demo=True)
             return COMMANDS[args.command](args)
+    finally:
+        progress.detach(tracker)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The ``symsg`` command: returns the exit code (module docstring, docs/exit-codes.md)."""
+    argv = sys.argv[1:] if argv is None else argv
+    state: dict = {}
+    try:
+        try:
+            code = _handled(argv, state)
         finally:
-            progress.detach(bar)
+            sys.stdout.flush()
+        return code
+    except BrokenPipeError:
+        # the reader went away (symsg ... | head): no traceback, and no second error when
+        # Python flushes stdout at exit (the recipe of Python's signal module documentation)
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass
+        return EXIT_BROKEN_PIPE
+    except KeyboardInterrupt:
+        print("symsg: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+EXIT_INTERRUPTED = 130     # 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
+EXIT_BROKEN_PIPE = 141     # 128 + SIGPIPE, as for any command whose reader stopped reading
+
+
+def _handled(argv: list[str], state: dict) -> int:
+    debug = "--debug" in argv
+    try:
+        return _run(argv, state)
     except SystemExit as e:  # --help / --version
         return int(e.code or 0)
     except InputError as e:
         print(e.render(), file=sys.stderr)
         return 2
     except ResourceLimit as e:
-        print(f"symsg: resource limit: {e.message}", file=sys.stderr)
-        if e.partial:
-            print("symsg: partial result: " + json.dumps({k: _num(v) for k, v in e.partial.items()},
-                                                         default=str), file=sys.stderr)
-            if "--json" in argv:
-                print(json.dumps({"error": "resource-limit", "message": e.message,
-                                  **{k: _num(v) for k, v in e.partial.items()}}, default=str))
+        tracker = state.get("progress")
+        _limit_report(e, getattr(tracker, "phase", None), state.get("json", "--json" in argv))
         return 3
     except MemoryError:
-        print("symsg: resource limit: out of memory (try the symbolic engine, or --max-memory)",
-              file=sys.stderr)
+        limit = state.get("max_memory")
+        tracker = state.get("progress")
+        what = (f"memory limit of {limit / 2**20:.0f} MiB reached" if limit else
+                "out of memory") + " (an allocation failed)"
+        _limit_report(MemoryLimit(what), getattr(tracker, "phase", None),
+                      state.get("json", "--json" in argv))
+        if not limit:
+            print("symsg: try the symbolic engine, or --max-memory", file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        print("symsg: interrupted", file=sys.stderr)
-        return 130
+    except ImportError as e:
+        if state.get("max_memory") and "map" in str(e):    # a library loaded under the cap
+            _limit_report(MemoryLimit(f"memory limit of {state['max_memory'] / 2**20:.0f} MiB "
+                                      "reached (a library could not be loaded)"),
+                          getattr(state.get("progress"), "phase", None),
+                          state.get("json", "--json" in argv))
+            return 3
+        return _internal(e, debug)
+    except (KeyboardInterrupt, BrokenPipeError):
+        raise
     except SymsgError as e:
         print(e.render(), file=sys.stderr)
         return 1
-    except Exception as e:  # an internal error: say so, traceback only on request
-        if debug:
-            import traceback
+    except Exception as e:
+        return _internal(e, debug)
 
-            traceback.print_exc()
-        else:
-            print(f"symsg: internal error: {type(e).__name__}: {e} (run with --debug for the "
-                  "traceback)", file=sys.stderr)
-        return 1
+
+def _internal(e: Exception, debug: bool) -> int:
+    """An internal error: say so, the traceback only on request; exit code 1."""
+    if debug:
+        import traceback
+
+        traceback.print_exception(e)
+    else:
+        print(f"symsg: internal error: {type(e).__name__}: {e} (run with --debug for the "
+              "traceback)", file=sys.stderr)
+    return 1

@@ -258,7 +258,8 @@ def test_timeout_exits_3_with_the_current_bounds(tmp_path):
     assert r.returncode == 3, r.stderr
     assert "time limit" in r.stderr and "Traceback" not in r.stderr
     data = json.loads(r.stdout)
-    assert data["error"] == "resource-limit"
+    assert data["error"] == data["status"] == "resource-limit" and data["limit"] == "time"
+    assert data["phase"] == "iterate"          # where the limit stopped it
     assert 0.0 < data["lower"] < 1.0          # a real bound from the iteration, not a placeholder
 
 
