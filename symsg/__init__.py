@@ -17,12 +17,28 @@ Games that are not written in PDDL: :class:`GameBuilder`. LTLf on its own:
 :func:`parse_ltlf` and :func:`ltlf_to_dfa`.
 """
 
-from symsg.api import Game, Problem, load
 from symsg.errors import InputError, ResourceLimit, SymsgError
-from symsg.model.builder import GameBuilder
-from symsg.model.solution import Result
 
 __version__ = "0.1.0"
+
+# The pipeline's names are imported on first use, so that ``import symsg`` (and the
+# ``symsg`` command's start-up, where Ctrl-C must already be handled) stays cheap.
+_LAZY = {"load": "symsg.api", "Problem": "symsg.api", "Game": "symsg.api",
+         "GameBuilder": "symsg.model.builder", "Result": "symsg.model.solution"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'symsg' has no attribute '{name}'")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
 
 __all__ = ["load", "Problem", "Game", "Result", "GameBuilder", "parse_ltlf", "ltlf_to_dfa",
            "SymsgError", "InputError", "ResourceLimit", "__version__"]

@@ -20,7 +20,7 @@ import sys
 import time
 
 from symsg.errors import InputError, MemoryLimit, ResourceLimit, SymsgError, TimeLimit
-from symsg.limits import Deadline, MemoryCap
+from symsg.limits import Deadline, Interrupts, MemoryCap
 
 EXAMPLES = {
     "solve": "symsg solve examples/arch/problem.pddl examples/arch/spec.ltlf",
@@ -200,8 +200,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = add("export", "Export the game (product with the task) as PRISM-games explicit files.")
     _common(p)
-    p.add_argument("--format", choices=["prism"], default="prism")
-    p.add_argument("--out", metavar="DIR", required=False, help="output folder")
+    p.add_argument("--format", choices=["prism"], default="prism",
+                   help="prism: PRISM-games explicit files (.sta .tra .lab .trew .props)")
+    p.add_argument("--out", metavar="DIR", required=False,
+                   help="output folder (created if missing; the files are listed on stdout)")
     _verbosity(p)
 
     p = add("dfa", "Print the minimal DFA of an LTLf task.")
@@ -382,14 +384,20 @@ def cmd_info(args) -> int:
 
 def cmd_export(args) -> int:
     _need(args, "out")
+    out = args.out
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise UsageError(f"--out {out}: is a file; give a folder (it is created if missing)")
     problem = _load(args)
     game = problem.build("explicit")
     _print_warnings(game, args.quiet)
     from symsg.io.prism import export_prism
 
-    files = export_prism(game.ir, args.out)
+    try:
+        files = export_prism(game.ir, out)
+    except OSError as e:
+        raise InputError(f"cannot write the PRISM files to {out}: {e.strerror or e}") from None
     if not args.quiet:
-        for f in files or []:
+        for f in (files or {}).values():
             print(f)
     return 0
 
@@ -513,7 +521,7 @@ def _run(argv: list[str], state: dict) -> int:
         state["max_memory"] = max_mem
         if max_mem:
             _preload(args)
-        with Deadline(timeout), MemoryCap(max_mem):
+        with Interrupts(), Deadline(timeout), MemoryCap(max_mem):
             if args.command == "demo":
                 return cmd_solve(args, demo=True)
             return COMMANDS[args.command](args)

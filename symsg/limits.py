@@ -18,7 +18,10 @@ accounts for (numpy temporaries, Python objects).
   untouched mappings, such as thread stacks and libraries, are not charged).
   An allocation past it fails: MemoryError in Python, MemoryLimit from CUDD.
 
-Both restore the previous state on exit, so an in-process caller (tests) is
+- :class:`Interrupts` does the same for Ctrl-C: KeyboardInterrupt, but not
+  from inside a destructor (it is raised again a few milliseconds later).
+
+All restore the previous state on exit, so an in-process caller (tests) is
 left as it was. Nested use of :class:`Deadline` is a no-op.
 """
 
@@ -74,6 +77,32 @@ class Deadline:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, self._old)
             Deadline._active = self._armed = False
+        return False
+
+
+class Interrupts:
+    """Ctrl-C as KeyboardInterrupt, deferred out of destructors (module docstring)."""
+
+    def __init__(self):
+        self._old = None
+
+    def __enter__(self):
+        if (threading.current_thread() is threading.main_thread()
+                and signal.getsignal(signal.SIGINT) is signal.default_int_handler):
+            self._old = signal.signal(signal.SIGINT, self._fire)
+        return self
+
+    @staticmethod
+    def _fire(signum, frame):
+        if _in_finaliser(frame):
+            threading.Timer(_RETRY_S, signal.raise_signal, (signal.SIGINT,)).start()
+            return
+        raise KeyboardInterrupt
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
         return False
 
 
