@@ -73,6 +73,17 @@ def _size_arg(text: str) -> str:
     return text
 
 
+def _positive_int(text: str) -> int:
+    """argparse type of counts such as --runs: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not '{text}'")
+    return value
+
+
 def _seconds_arg(text: str) -> float:
     """argparse type of --timeout: a positive, finite number of seconds."""
     try:
@@ -92,16 +103,6 @@ def _epsilon(text: str) -> float:
     if not 0.0 < x < 1.0:       # also refuses nan and inf
         raise argparse.ArgumentTypeError(f"must be a number in (0, 1), not '{text}'")
     return x
-
-
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, not '{text}'")
-    return n
 
 
 def peak_rss_mb() -> float:
@@ -158,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _engine_arg(p)
     p.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
-                   help="default: rmin if the problem has :metric minimize (total-cost), else pmax")
+                   help="what to optimise; default: rmin if the problem has :metric minimize (total-cost), else pmax")
     p.add_argument("--epsilon", type=_epsilon, default=1e-6,
                    help="precision, a number in (0, 1): the certified bounds are at most "
                         "epsilon apart (relative above 1 for costs; default 1e-6)")
@@ -195,7 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
     _verbosity(p)
 
     p = add("demo", "Solve the shipped arch example (paper section II).")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
 
     p = add("export", "Export the game (product with the task) as PRISM-games explicit files.")
@@ -209,18 +210,25 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("dfa", "Print the minimal DFA of an LTLf task.")
     p.add_argument("spec", metavar="SPEC", nargs="?", help="LTLf file")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--json", action="store_true")
-    g.add_argument("--dot", action="store_true")
+    g.add_argument("--json", action="store_true",
+                   help="print the DFA as one JSON object (states, initial, accepting, atoms, "
+                        "transitions)")
+    g.add_argument("--dot", action="store_true", help="print the DFA as a Graphviz graph")
     _verbosity(p)
 
     p = add("simulate", "Play the robot's strategy against a human model.")
     _common(p)
     p.add_argument("--strategy", metavar="FILE", required=False, help="strategy file from solve --strategy")
-    p.add_argument("--human", choices=["random", "adversarial", "interactive"], default="random")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--steps", type=int, default=200, help="maximum actions per run (default 200)")
-    p.add_argument("--runs", type=int, default=1, help="Monte-Carlo runs (default 1: print the trace)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--human", choices=["random", "adversarial", "interactive"], default="random",
+                   help="the human's behaviour: random (uniform over enabled actions), "
+                        "adversarial (the optimal counter-strategy), interactive (you choose); "
+                        "default random")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--steps", type=_positive_int, default=200,
+                   help="maximum actions per run (default 200)")
+    p.add_argument("--runs", type=_positive_int, default=1,
+                   help="Monte-Carlo runs (default 1: print the trace)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
     return top
 
@@ -329,6 +337,29 @@ def cmd_solve(args, *, demo: bool = False) -> int:
     if getattr(args, "json", False):
         print(json.dumps(out, default=str))
         return 0
+    _print_result(res, out, problem, total, strategy_written)
+    return 0
+
+
+#: why an expected cost is +inf (PRISM's convention, docs/semantics.md "Objectives")
+INFINITE_COST = {
+    "rmin": "the robot cannot make the task's satisfaction almost sure (probability 1 against "
+            "every human), and a play that never satisfies it costs +inf",
+    "rmax": "the robot can keep the task unsatisfied with positive probability, and a play "
+            "that never satisfies it costs +inf",
+}
+
+#: the phases in pipeline order, for the human-readable time line (others follow)
+PHASE_ORDER = ("parse", "ground", "build", "reach", "prob0", "prob1")
+
+
+def _count(n) -> str:
+    """A count for people: thousands separators (``1,234,567``); other values unchanged."""
+    return f"{n:,}" if isinstance(n, int) and not isinstance(n, bool) else str(n)
+
+
+def _print_result(res, out: dict, problem, total: float, strategy_written) -> None:
+    """The human-readable report of ``symsg solve`` (the JSON one is ``out``)."""
     obj = res.objective
     if res.certified and res.lower != res.upper:
         val = f"{res.value:.6g} in [{res.lower:.6g}, {res.upper:.6g}]"
@@ -336,18 +367,22 @@ def cmd_solve(args, *, demo: bool = False) -> int:
         val = f"{res.value:.6g}"
     cert = "certified" if res.certified else \
         "not certified: plain value iteration (--unsound), the error may exceed epsilon"
-    name = os.path.basename(problem.paths.get("problem") or "")
-    print(f"{name}: {obj} = {val}  ({cert})")
-    print(f"  game: {out['states']} states, {out['choices']} choices, {out['transitions']} "
-          f"transitions, {out['deadlocks']} deadlocks; product: {out['product_states']} states")
-    times = ", ".join(f"{k} {v:.3f}s" for k, v in res.time_s.items() if isinstance(v, (int, float)))
-    print(f"  engine: {res.engine}, {res.iterations} iterations; {times}; total {total:.3f}s")
+    print(f"{problem.problem.name}: {obj} = {val}  ({cert})")
+    if isinstance(res.value, float) and math.isinf(res.value) and obj in INFINITE_COST:
+        print(f"  {obj} is +inf: {INFINITE_COST[obj]}")
+    print(f"  game: {_count(out['states'])} states, {_count(out['choices'])} choices, "
+          f"{_count(out['transitions'])} transitions, {_count(out['deadlocks'])} deadlocks; "
+          f"product: {_count(out['product_states'])} states")
+    phases = {k: v for k, v in res.time_s.items() if isinstance(v, (int, float))}
+    ordered = [k for k in PHASE_ORDER if k in phases] + [k for k in phases if k not in PHASE_ORDER]
+    times = ", ".join(f"{k} {phases[k]:.3f}s" for k in ordered)
+    print(f"  engine: {res.engine}, {_count(res.iterations)} iterations; {times}; "
+          f"total {total:.3f}s")
     choice = res.stats.get("engine_choice")
     if isinstance(choice, dict) and choice.get("reason"):
         print(f"  engine choice: {choice['reason']}")
     if strategy_written:
         print(f"  strategy written to {strategy_written}")
-    return 0
 
 
 def cmd_info(args) -> int:
@@ -371,11 +406,12 @@ def cmd_info(args) -> int:
     if args.json:
         print(json.dumps(out, default=str))
         return 0
-    print(f"{problem.paths['problem']}: {stats.get('states')} states, {stats.get('choices')} "
-          f"choices, {stats.get('transitions')} transitions, {stats.get('deadlocks')} deadlocks")
-    print(f"  product with the task's DFA ({ir.automaton.num_states} states): "
-          f"{stats.get('product_states')} states")
-    print(f"  {len(ir.actions)} ground actions; {len(enc)} variables, "
+    print(f"{problem.problem.name}: {_count(stats.get('states'))} states, "
+          f"{_count(stats.get('choices'))} choices, {_count(stats.get('transitions'))} transitions, "
+          f"{_count(stats.get('deadlocks'))} deadlocks")
+    print(f"  product with the task's DFA ({_count(ir.automaton.num_states)} states): "
+          f"{_count(stats.get('product_states'))} states")
+    print(f"  {_count(len(ir.actions))} ground actions; {len(enc)} variables, "
           f"{sum(e['bits'] for e in enc)} bits:")
     for e in enc:
         print(f"    {e['name']:<24} {e['kind']:<8} {e['values']:>4} values {e['bits']:>3} bits")
@@ -465,8 +501,10 @@ def cmd_simulate(args) -> int:
     if args.json:
         print(json.dumps(out))
     else:
-        print(f"{wins}/{args.runs} runs satisfied the task: {wins / args.runs:.4f} "
-              f"(95% CI [{lo:.4f}, {hi:.4f}]) against a {args.human} human")
+        article = "an" if args.human[0] in "aeiou" else "a"
+        print(f"{_count(wins)}/{_count(args.runs)} runs satisfied the task: "
+              f"{wins / args.runs:.4f} (95% CI [{lo:.4f}, {hi:.4f}]) against {article} "
+              f"{args.human} human")
     return 0
 
 
