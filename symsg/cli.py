@@ -19,7 +19,8 @@ import signal
 import sys
 import time
 
-from symsg.errors import InputError, MemoryLimit, ResourceLimit, SymsgError, TimeLimit
+from symsg.errors import (InputError, IterationLimit, MemoryLimit, ResourceLimit, SymsgError,
+                          TimeLimit)
 from symsg.limits import Deadline, Interrupts, MemoryCap
 
 EXAMPLES = {
@@ -527,7 +528,8 @@ def _preload(args) -> None:
 
 
 def _limit_report(e: ResourceLimit, phase: str | None, want_json: bool) -> None:
-    kind = "memory" if isinstance(e, MemoryLimit) else "time" if isinstance(e, TimeLimit) else None
+    kind = ("memory" if isinstance(e, MemoryLimit) else "time" if isinstance(e, TimeLimit)
+            else "iterations" if isinstance(e, IterationLimit) else None)
     where = f" (during {phase})" if phase and "during" not in e.message else ""
     print(f"symsg: resource limit{f' ({kind} limit)' if kind else ''}: {e.message}{where}",
           file=sys.stderr)
