@@ -12,8 +12,10 @@ grammar, so it is built once per process and its tables are cached in the
 user's cache folder (``$SYMSG_CACHE_DIR``, else ``$XDG_CACHE_HOME/symsg``, else
 ``~/.cache/symsg``). The cache file's name carries a digest of the grammar
 text, the parser options and the lark and Python versions, so an edited
-grammar or an upgraded lark never meets a stale table; lark checks the same
-digest inside the file. An unwritable cache folder only costs the build time.
+grammar or an upgraded lark never meets a stale table. The file is written
+to a temporary name and renamed into place; an unwritable cache folder or an
+unreadable file only costs the build time. The tables are pickled (lark's
+``Lark.save``), so the folder must be the user's own, as the default is.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import hashlib
 import importlib.util
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 
@@ -68,18 +71,18 @@ def lark_parser(grammar: str, start: tuple[str, ...]):
     key = hashlib.sha256(repr((text, sorted(options.items()), lark_version,
                                sys.version_info[:2])).encode()).hexdigest()[:20]
     target = cache_dir() / f"{path.stem}-{key}.lark"
-    if target.is_file():
-        return Lark(text, cache=str(target), **options)
-    # first use: lark writes the tables to a private file, renamed into place when complete
-    # (a concurrent run then reads either no file or a whole one)
+    try:
+        with open(target, "rb") as fh:
+            return Lark.load(fh)
+    except Exception:   # no cache yet, or an unreadable one: build (and cache) the tables
+        pass
+    parser = Lark(text, **options)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return Lark(text, **options)
-    tmp = target.with_name(f"{target.name}.{os.getpid()}.tmp")
-    parser = Lark(text, cache=str(tmp), **options)   # lark ignores a failed write
-    try:
-        os.replace(tmp, target)
+        fd, tmp = tempfile.mkstemp(prefix=target.name, suffix=".tmp", dir=target.parent)
+        with os.fdopen(fd, "wb") as fh:
+            parser.save(fh)
+        os.replace(tmp, target)   # a concurrent run reads either no file or a whole one
     except OSError:
         pass
     return parser

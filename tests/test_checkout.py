@@ -84,3 +84,39 @@ def test_parser_cache_follows_the_grammar(tmp_path, monkeypatch):
         resources.lark_parser.cache_clear()
     assert len(list((tmp_path / "cache").glob("toy-*.lark"))) == 2
     assert not list((tmp_path / "cache").glob("*.tmp"))
+
+
+def test_a_cached_parser_is_not_rebuilt(tmp_path, monkeypatch):
+    """The second process start reads the LALR tables instead of building them."""
+    import lark
+
+    from symsg import resources
+
+    monkeypatch.setenv("SYMSG_CACHE_DIR", str(tmp_path))
+    resources.lark_parser.cache_clear()
+    try:
+        resources.lark_parser("pddl.lark", ("domain", "problem"))
+        assert len(list(tmp_path.glob("pddl-*.lark"))) == 1
+        resources.lark_parser.cache_clear()
+
+        def no_build(self, *a, **k):
+            raise AssertionError("the parser was rebuilt despite its cache")
+
+        monkeypatch.setattr(lark.Lark, "_build_parser", no_build)
+        parser = resources.lark_parser("pddl.lark", ("domain", "problem"))
+        assert parser.parse("(define (domain d))", start="domain")
+    finally:
+        resources.lark_parser.cache_clear()
+
+
+def test_the_command_does_not_load_networkx():
+    """dd's optional networkx import is skipped in the command's process (start-up time),
+    and networkx still imports normally afterwards."""
+    code = ("import sys; from symsg import cli; "
+            "rc = cli.main(['solve', 'examples/arch/problem.pddl', '--json', '-q']); "
+            "print(rc, 'networkx' in sys.modules); import networkx; print(networkx.__name__)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[-2] == "0 False" and lines[-1] == "networkx"
