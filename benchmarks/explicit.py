@@ -1,4 +1,4 @@
-"""Benchmark the explicit engine on pick-and-place (SEMANTICS.md 5.1): build + solve, time, peak RSS.
+"""Benchmark the explicit engine on pick-and-place (docs/semantics.md 5.1): build + solve, time, peak RSS.
 
 Usage::
 
@@ -9,7 +9,7 @@ Usage::
         --lost 0.02 --out /tmp/lost58                                   # quantitative family
     python benchmarks/explicit.py --problem /tmp/lost58 --sound --name pickplace-lost-5x8
 
-The direct builder follows SEMANTICS.md 5.1 exactly (variables rloc, hloc, turn
+The direct builder follows docs/semantics.md 5.1 exactly (variables rloc, hloc, turn
 and each object's position; scenario "1to1" or "prob"), so the engine can be
 measured independently of the PDDL front end; ``--problem`` goes through
 ``symsg.api.load`` (grounding included in the reported time). Peak memory is

@@ -14,7 +14,7 @@ Usage::
 Families (generated with ``benchmarks/generate.py`` into a cache folder):
 
 * the quantitative family pickplace-lost (``--scenario prob --lost 0.02``,
-  SEMANTICS.md 6), where numerical iteration dominates: engines ``explicit``,
+  docs/semantics.md 6), where numerical iteration dominates: engines ``explicit``,
   ``hybrid``, ``auto``, ``symbolic``; the acceptance target is hybrid and auto
   within 1.5x of explicit;
 * the paper's families (pickplace ``1to1`` and ``prob``), decided by the

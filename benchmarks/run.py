@@ -140,7 +140,7 @@ def instance_dir(cache: Path, family: str, size: str, scenario: str, lost: float
                                    str(lost) if family == "pickplace-lost" else None)
     elif family == "deadlock":
         files = generate.deadlock()
-    elif family == "arch":  # the shipped example (SEMANTICS.md 5.4), copied
+    elif family == "arch":  # the shipped example (docs/semantics.md 5.4), copied
         src = HERE.parent / "examples" / "arch"
         files = {p.name: p.read_text(encoding="utf-8") for p in src.iterdir()
                  if p.suffix in (".pddl", ".ltlf")}

@@ -1,4 +1,4 @@
-"""Scaling benchmark of the symbolic engine on pick-and-place (SEMANTICS.md 5.1 and 6).
+"""Scaling benchmark of the symbolic engine on pick-and-place (docs/semantics.md 5.1 and 6).
 
 Usage::
 
@@ -10,7 +10,7 @@ Usage::
 Each instance runs in a subprocess (``--one``) with a wall-clock timeout and an
 address-space limit; rows go to ``benchmarks/results/scaling.csv`` and
 ``scaling.json`` with per-phase times and DD sizes. The game is built as IR
-directly from SEMANTICS.md 5.1 by :func:`pickplace_game` (rloc, hloc, turn and
+directly from docs/semantics.md 5.1 by :func:`pickplace_game` (rloc, hloc, turn and
 one variable per object), so the benchmark measures the engine, not the PDDL
 pipeline; the scenario "lost" is pickplace-lost (section 6, P = 0.02).
 """
@@ -34,7 +34,7 @@ RG, HG = 0, 1
 
 
 def pickplace_game(n: int, locations: int, scenario: str = "1to1", lost: float | None = None):
-    """The SEMANTICS.md 5.1 pick-and-place game as an IR Game (scenario 1to1, prob or lost)."""
+    """The docs/semantics.md 5.1 pick-and-place game as an IR Game (scenario 1to1, prob or lost)."""
     from symsg.model import ir
 
     if scenario == "lost":

@@ -1,4 +1,4 @@
-"""Tic-tac-toe with trembling hands (SEMANTICS.md 5.3), built in Python without PDDL.
+"""Tic-tac-toe with trembling hands (docs/semantics.md 5.3), built in Python without PDDL.
 
 A mark aimed at cell c lands there with probability 1 - 0.05k, where k is the
 number of empty orthogonal neighbours of c, and on each of those with 0.05.

@@ -321,6 +321,6 @@ def _read_domain_of(dpath: Path, prob):
 
 
 def demo_paths() -> tuple[Path, Path]:
-    """The shipped arch example (SEMANTICS.md 5.4): problem and spec."""
+    """The shipped arch example (docs/semantics.md 5.4): problem and spec."""
     d = examples_dir() / "arch"
     return d / "problem.pddl", d / "spec.ltlf"

@@ -1,10 +1,15 @@
-"""The ``symsg`` command line (contract: ARCHITECTURE.md "Command line").
+"""The ``symsg`` command line (the contract: docs/cli.md).
 
 Exit codes: 0 success, 2 bad input or usage (``path:line:col`` with a caret,
-no traceback), 3 a resource limit (memory or time; the current bounds are
+no traceback), 3 a limit (time, memory or iterations; the current bounds are
 printed when there are any), 1 an internal error (the traceback with
-``--debug``). ``--json`` prints exactly one JSON object on stdout; logs go to
-stderr.
+``--debug``), 130 interrupted, 141 stdout closed by its reader. ``--json``
+prints exactly one JSON object on stdout, also at exit code 3; logs and
+progress go to stderr.
+
+Only this module prints and chooses exit codes; the library raises
+(:mod:`symsg.errors`). The whole command runs under the process-wide limits of
+:mod:`symsg.limits`.
 """
 
 from __future__ import annotations
@@ -592,7 +597,7 @@ def _run(argv: list[str], state: dict) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """The ``symsg`` command: returns the exit code (module docstring, docs/exit-codes.md)."""
+    """The ``symsg`` command: returns the exit code (docs/cli.md, "Exit codes")."""
     argv = sys.argv[1:] if argv is None else argv
     state: dict = {}
     try:

@@ -1,6 +1,6 @@
-"""Independent explicit models of the paper's reference games (SEMANTICS.md sections 5 and 6).
+"""Independent explicit models of the paper's reference games (docs/semantics.md sections 5 and 6).
 
-Written straight from the prose of SEMANTICS.md, with no symsg code at all:
+Written straight from the prose of docs/semantics.md, with no symsg code at all:
 a state is a plain tuple, each model has a successor function per player,
 and :func:`explore` enumerates the reachable game by breadth-first search.
 The pipeline (PDDL -> grounding -> engine) must give exactly the same
@@ -8,7 +8,7 @@ states, choices and transitions; these models are the other side of that
 check, and they also give exact values by a small value iteration
 (:func:`reach_values`, :func:`cost_values`) for the READMEs and tests.
 
-Counting conventions (SEMANTICS.md section 1): a choice is an enabled
+Counting conventions (docs/semantics.md section 1): a choice is an enabled
 (state, action) pair, a transition a distinct successor of a choice with
 positive probability (outcomes reaching the same successor are merged), and
 a state whose mover has no move is a deadlock counted as one choice and one
@@ -106,7 +106,7 @@ RG, HG = 0, 1
 
 
 def pickplace(n: int, locations: int, scenario: str = "1to1", lost: float | None = None) -> Model:
-    """SEMANTICS.md 5.1 (``scenario`` "1to1" or "prob") and, with ``lost``, 6 (pickplace-lost).
+    """docs/semantics.md 5.1 (``scenario`` "1to1" or "prob") and, with ``lost``, 6 (pickplace-lost).
 
     State: ``(turn, rloc, hloc, objects)``; locations 0 = RG, 1 = HG,
     2..L-2 placements, L-1 = TERM, and L = LOST (lost variant only).
@@ -227,7 +227,7 @@ def pickplace_state_count(n: int, locations: int, scenario: str = "1to1") -> int
 # ---------------------------------------------------------------- 5.2 manipulation with deadlock
 
 def deadlock(initial: State = (ROBOT, 3, 2, (4, 2))) -> Model:
-    """SEMANTICS.md 5.2: seven locations, o0 the small box, o1 the tall box; cost 1 per step.
+    """docs/semantics.md 5.2: seven locations, o0 the small box, o1 the tall box; cost 1 per step.
 
     State: ``(turn, rloc, hloc, (pos o0, pos o1))``; ``initial`` defaults to the paper's.
     """
@@ -339,7 +339,7 @@ def winner(board: tuple) -> int | None:
 
 
 def tictactoe() -> Model:
-    """SEMANTICS.md 5.3. State ``(turn, board)``; cells 0 empty, 1 robot, 2 human."""
+    """docs/semantics.md 5.3. State ``(turn, board)``; cells 0 empty, 1 robot, 2 human."""
 
     def moves(s: State) -> list[Move]:
         turn, board = s

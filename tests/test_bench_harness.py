@@ -2,7 +2,7 @@
 
 Runs the real harness (``symsg solve --json`` as child processes) on pick-and-place
 2 x 5, both scenarios and both engines, into a temporary results folder, and checks
-the CSV against facts that do not come from the code under test: SEMANTICS.md 5.1's
+the CSV against facts that do not come from the code under test: docs/semantics.md 5.1's
 known values (Pmax 0 in "1to1", 1 in "prob") and the state, choice and transition
 counts of the independent reference enumerator (tests/reference_models.py). The
 PRISM-games peer path is checked with a stand-in ``prism`` script that prints a log

@@ -161,7 +161,7 @@ def test_atom_the_domain_can_never_make_true_is_a_warning():
 
 
 def reachable_stats(game):
-    """states, choices, transitions of the reachable game (SEMANTICS.md section 1), by BFS."""
+    """states, choices, transitions of the reachable game (docs/semantics.md section 1), by BFS."""
     seen = {game.initial}
     todo = [game.initial]
     choices = transitions = 0

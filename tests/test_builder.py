@@ -1,4 +1,4 @@
-"""GameBuilder and the reference IR semantics, checked against SEMANTICS.md's published sizes."""
+"""GameBuilder and the reference IR semantics, checked against docs/semantics.md's published sizes."""
 
 from collections import deque
 
@@ -34,7 +34,7 @@ def explore(game):
 def test_tictactoe_built_in_python_has_the_published_size():
     game = tictactoe_builder.build()
     states, choices, transitions, deadlocks = explore(game)
-    # SEMANTICS.md 5.3: 5,478 states, 958 without a move; 17,125 choices and 33,549
+    # docs/semantics.md 5.3: 5,478 states, 958 without a move; 17,125 choices and 33,549
     # transitions counting the deadlock self-loops
     assert (states, deadlocks, choices, transitions) == (5478, 958, 17125, 33549)
 

@@ -1,10 +1,10 @@
-"""The shipped and generated PDDL models are exactly SEMANTICS.md's reference games.
+"""The shipped and generated PDDL models are exactly docs/semantics.md's reference games.
 
 Three layers of checks, each against :mod:`tests.reference_models` (plain
-Python enumerators written from the prose of SEMANTICS.md 5 and 6):
+Python enumerators written from the prose of docs/semantics.md 5 and 6):
 
-* the reference enumerators themselves reproduce every size SEMANTICS.md and
-  ARCHITECTURE.md publish (deadlock, tic-tac-toe, pick-and-place 1to1 and
+* the reference enumerators themselves reproduce every size docs/semantics.md
+  publishes (deadlock, tic-tac-toe, pick-and-place 1to1 and
   pickplace-lost);
 * the game the pipeline grounds from the PDDL is *isomorphic* to the
   reference game: a breadth-first walk of the IR with the plain reference
@@ -65,13 +65,13 @@ def test_pickplace_reference_matches_closed_form(n, locs, scenario):
 
 
 def test_pickplace_closed_form_gives_the_published_sizes():
-    # ARCHITECTURE.md: 1to1 5 x 8 has 787,500 states, 5 x 9 about 2.3 million
+    # docs/semantics.md 5.1: 1to1 5 x 8 has 787,500 states, 5 x 9 about 2.3 million
     assert R.pickplace_state_count(5, 8, "1to1") == 787_500
     assert round(R.pickplace_state_count(5, 9, "1to1") / 1e5) == 23
 
 
 def test_pickplace_lost_reference_size_is_the_published_one():
-    # ARCHITECTURE.md, PRISM-games on pickplace-lost P = 0.02: 3 x 7 has 15,250 states
+    # docs/semantics.md 6: pickplace-lost P = 0.02, 3 x 7 has 15,250 states
     assert R.counts(R.pickplace(3, 7, "prob", lost=0.02)).states == 15_250
 
 

@@ -276,7 +276,7 @@ def test_spoiling_strategy_attains_infinity(game, objective, order):
        st.booleans())
 def test_zero_cost_cycles_equal_brute_force_and_explicit(game, objective, sound):
     """Mostly free actions, so zero-cost end components are common: a play that never
-    accepts costs +inf (SEMANTICS.md 4), so idling in a free cycle is not free. The
+    accepts costs +inf (docs/semantics.md 4), so idling in a free cycle is not free. The
     value (iterated down from a proper strategy), the sound bounds and the strategy's
     value agree with the reference, which iterates from above, and with explicit."""
     _, prod, p0 = brute(game)

@@ -1,6 +1,6 @@
 """The symbolic engine on the paper's pick-and-place game against tests/reference_models.py.
 
-The IR game is built from SEMANTICS.md 5.1 by ``benchmarks/scaling.py``; the
+The IR game is built from docs/semantics.md 5.1 by ``benchmarks/scaling.py``; the
 reference is an independent explicit model of the same prose. Counts must be
 equal exactly (in every variable order), values to 1e-6.
 """

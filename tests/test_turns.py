@@ -1,4 +1,4 @@
-"""Turn models compiled into the IR (SEMANTICS.md section 3), checked on hand-made cases."""
+"""Turn models compiled into the IR (docs/semantics.md section 3), checked on hand-made cases."""
 
 from fractions import Fraction
 from pathlib import Path

@@ -241,7 +241,7 @@ def simple_table(stem: str, cmd: str) -> str:
 
 
 def anchors_table() -> str:
-    """ARCHITECTURE.md's PRISM-games figures next to ours for the same instances."""
+    """The project's PRISM-games figures next to ours for the same instances."""
     pp = by(read("pickplace") or [], "instance", "engine")
     lost = by([r for r in (read("pickplace-lost") or []) if r.get("mode") == "plain"],
               "instance", "engine")
@@ -265,7 +265,7 @@ def anchors_table() -> str:
             cells.append(status_cell(r, f"{secs(r.get('time_total_s'))} s, "
                                         f"{num(r.get('peak_rss_mb'), 0)} MB" if r else ""))
         out.append(cells)
-    return table(["instance", "states", "PRISM-games 3.2.4 (ARCHITECTURE.md)",
+    return table(["instance", "states", "PRISM-games 3.2.4 (measured)",
                   "symsg symbolic (wall, RSS)", "symsg explicit (wall, RSS)"], out)
 
 

@@ -3,7 +3,7 @@ that touches CUDD.
 
 CUDD comes from dd 0.6.0's compiled extension, loaded with ctypes
 (``_cudd.py``); dd's own Python API has BDDs only. Sets and relations are 0/1
-ADDs. The API (ARCHITECTURE.md, "The decision-diagram layer")::
+ADDs. The API::
 
     from symsg.dd import Manager
     m = Manager()                          # explicit; several managers may coexist

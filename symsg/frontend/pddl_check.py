@@ -3,7 +3,7 @@
 Raises :class:`~symsg.errors.SemanticError` (span, source text, a help note: "did you mean
 ..." with where the candidate was declared, or what to write) for names that are not
 declared, wrong arities, undeclared variables, actions without an MA-PDDL agent or with an
-agent that is neither a robot nor a human, bad probabilities (SEMANTICS.md section 2),
+agent that is neither a robot nor a human, bad probabilities (docs/semantics.md section 2),
 contradictory effects, duplicate definitions, wrongly typed objects, and unsupported
 metrics. Returns the warnings (:class:`~symsg.errors.Warning_`): a feature used without
 declaring its requirement (see :mod:`symsg.frontend.requirements`), a cost function used
@@ -322,7 +322,7 @@ class _DomainChecker(_Checker):
                              " + ".join(format_number(b.prob) for b in e.branches) + f" = {format_number(total)}")
 
     def check_contradictions(self, e: A.Effect, outer: list) -> None:
-        """No outcome may add and delete the same atom unconditionally (SEMANTICS.md 2)."""
+        """No outcome may add and delete the same atom unconditionally (docs/semantics.md 2)."""
         direct: list = list(outer)
         nested: list[A.ProbabilisticEffect] = []
 

@@ -1,6 +1,6 @@
 """The turn model of a problem: validation shared by the ``:turns`` section and ``--turns``.
 
-SEMANTICS.md section 3 defines the models; this module only checks that a model's name and
+docs/semantics.md section 3 defines the models; this module only checks that a model's name and
 parameters make sense and builds the :class:`~symsg.frontend.pddl_ast.Turns` value. The
 problem-file syntax is ``(:turns MODEL [:first robot|human] [:pass-when-stuck])`` with MODEL
 ``alternate``, ``(ratio R H)``, ``(human-stop p)`` or ``(human-budget k)``; the command-line

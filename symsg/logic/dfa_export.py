@@ -1,6 +1,6 @@
 """DFA exporters: the JSON object of ``symsg dfa --json`` and Graphviz DOT.
 
-The JSON fields are fixed by ARCHITECTURE.md: ``states`` (how many),
+The JSON fields are a contract (docs/cli.md): ``states`` (how many),
 ``initial``, ``accepting`` (sorted list), ``atoms`` (list) and
 ``transitions`` (a list of ``{"from": i, "to": j, "guard": "a & !b"}`` with
 guards in ltlf.lark syntax, so they re-parse with ``parse_ltlf``).
@@ -19,7 +19,7 @@ if TYPE_CHECKING:  # dfa.py re-exports these functions, so import it lazily
 
 
 def dfa_to_json(dfa: "DFA") -> dict:
-    """The DFA as a JSON-ready dict (ARCHITECTURE.md's ``dfa --json`` fields)."""
+    """The DFA as a JSON-ready dict (the ``dfa --json`` fields of docs/cli.md)."""
     return {
         "states": dfa.num_states,
         "initial": dfa.initial,

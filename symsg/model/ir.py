@@ -13,7 +13,7 @@ PRISM-language model or a SAS+ planning task:
 * the task's DFA with guards over the same literals (:class:`Automaton`);
 * labels: the named propositions and ground atoms a user can refer to.
 
-Semantics (both engines implement exactly this; see SEMANTICS.md):
+Semantics (both engines implement exactly this; see docs/semantics.md):
 
 * The player to move in state ``s`` is ``s[turn_var]`` (0 robot, 1 human).
   The turn model is compiled into guards and assignments by grounding, so an

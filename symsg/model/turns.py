@@ -1,4 +1,4 @@
-"""Turn models (SEMANTICS.md section 3) compiled into state variables, guards and assignments.
+"""Turn models (docs/semantics.md section 3) compiled into state variables, guards and assignments.
 
 Every model has the variable ``turn`` (values robot, human; always variable 0)
 and adds to each action's guard "it is the owner's turn" and to each outcome

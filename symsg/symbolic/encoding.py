@@ -8,8 +8,8 @@ by relational (conditional) effects. The automaton state gets its own bits
 (no primed copy: the product step is applied by cofactoring, see
 ``transitions.py``).
 
-The variable order is a first-class choice (ARCHITECTURE.md, "Performance
-anchors": the order decides the value ADD's size):
+The variable order is a first-class choice (it decides the value ADD's size,
+and PRISM-games' MTBDD engine is several times faster or slower by its order):
 
 * ``"object-major"`` (default): the automaton bits, the turn and turn-model
   variables, then the "agent" variables (those mentioned by at least half of

@@ -1,8 +1,8 @@
 """The symbolic engine's pipeline: build, reach, Prob0/Prob1, iterate, strategy.
 
 ``solve`` and ``model_stats`` implement the engine interface shared with
-``symsg.explicit`` (see the helpers' COMMON brief and ARCHITECTURE.md,
-"Engines"). Choices made here:
+``symsg.explicit`` (``symsg.api.ENGINES``: the same IR in, the same
+:class:`~symsg.model.solution.Result` out). Choices made here:
 
 * The qualitative stage decides the initial state whenever it can: if the
   initial product state is in Prob0 (value 0, or +inf for costs) or in Prob1,
@@ -294,7 +294,7 @@ def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
     reacher's proper strategy (:func:`iteration.proper_cost_iteration`), the explicit
     engine's algorithm; from below, iteration would approach the least fixpoint, which
     lets the reacher idle in a zero-cost cycle for free (a play that never accepts costs
-    +inf: docs/semantics-notes.md). Strategies then follow the upper iterate, the one
+    +inf: docs/semantics.md 4). Strategies then follow the upper iterate, the one
     that converges to the value.
     """
     m = ctx.m

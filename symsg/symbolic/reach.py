@@ -7,7 +7,7 @@ game without the automaton is the projection of the reachable product (the
 automaton is deterministic and complete, so every play of the game has exactly
 one run).
 
-Counts (SEMANTICS.md section 1) are sums over the reachable game: choices =
+Counts (docs/semantics.md section 1) are sums over the reachable game: choices =
 the number of enabled actions per state (a group keeps that count as an
 ADD); transitions = per choice, the number of *distinct* successors (outcomes
 reaching the same successor are merged), an ADD per group built from the

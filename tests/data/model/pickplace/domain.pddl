@@ -1,4 +1,4 @@
-; Pick-and-place in the style of SEMANTICS.md 5.1 (scenario "1to1"), used by the model tests.
+; Pick-and-place in the style of docs/semantics.md 5.1 (scenario "1to1"), used by the model tests.
 (define (domain pickplace)
   (:requirements :typing :probabilistic-effects :conditional-effects :negative-preconditions
                  :universal-preconditions :disjunctive-preconditions :equality)
