@@ -119,28 +119,45 @@ def write_strategy(game: Game, strategy, path: str | os.PathLike, fmt: str = "js
         raise InputError(f"cannot write the strategy to {path}: {e.strerror or e}") from None
 
 
-def _choice_filter(game: Game):
-    """``f(state) -> bool``: does the robot have more than one enabled action in ``state``?"""
-    robot = [a.guard for a in game.actions if a.player == ROBOT]
+def _choice_counter(game: Game):
+    """``f(cols) -> int array``: how many robot actions are enabled in each of a batch of
+    states (``cols[v]`` holds variable ``v``'s values), evaluated with numpy."""
+    from symsg.explicit.statespace import compile_expr
 
-    def real_choice(state) -> bool:
-        seen = 0
-        for g in robot:
-            if evaluate(g, state):
-                seen += 1
-                if seen > 1:
-                    return True
-        return False
-    return real_choice
+    guards = [compile_expr(a.guard) for a in game.actions if a.player == ROBOT]
+
+    def count(cols):
+        import numpy as np
+
+        n = np.zeros(cols.shape[1], dtype=np.int32)
+        for g in guards:
+            n += g(cols)
+        return n
+    return count
 
 
-def json_entries(game: Game, strategy):
+def json_entries(game: Game, strategy, block: int = 1 << 15):
     """``(value names, q, action)`` of every state where the robot has a real choice."""
-    real_choice = _choice_filter(game)
+    import numpy as np
+
+    count = _choice_counter(game)
     values = [v.values for v in game.variables]
-    for state, q, action in strategy.items():
-        if real_choice(state):
-            yield [vals[x] for vals, x in zip(values, state)], int(q), action
+    batch: list = []
+
+    def flush():
+        cols = np.array([s for s, _, _ in batch], dtype=np.int64).T
+        keep = count(cols) > 1
+        for (state, q, action), k in zip(batch, keep.tolist()):
+            if k:
+                yield [vals[x] for vals, x in zip(values, state)], int(q), action
+        batch.clear()
+
+    for item in strategy.items():
+        batch.append(item)
+        if len(batch) >= block:
+            yield from flush()
+    if batch:
+        yield from flush()
 
 
 def json_chunks(game: Game, strategy, *, objective: str, value, task: dict | None = None):
