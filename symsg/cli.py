@@ -182,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strategy-format", choices=["json", "dot", "dd"], default="json",
                    help="json: one entry per state where the robot has a choice; dot: a graph "
                         "(small models); dd: the strategy's decision diagram (any size; "
-                        "symbolic, hybrid and auto engines); see docs/strategy-format.md")
+                        "every engine); see docs/strategy-format.md")
     p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
                    help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM "
                         "(default: none; the engines size themselves to the free memory)")
@@ -286,16 +286,13 @@ def _num(x):
 _Deadline = Deadline
 
 
-def _check_strategy_target(args, engine: str) -> None:
-    """Refuse an unwritable --strategy path or an impossible format before solving."""
+def _check_strategy_target(args) -> None:
+    """Refuse an unwritable --strategy path before solving."""
     if not getattr(args, "strategy", None):
         return
     from symsg.io.strategy_file import check_target
 
     check_target(args.strategy)
-    if args.strategy_format == "dd" and engine == "explicit":
-        raise UsageError("--strategy-format dd needs a symbolic strategy: use --engine auto, "
-                         "symbolic or hybrid, or --strategy-format json")
 
 
 # ---------------------------------------------------------------- commands
@@ -304,7 +301,7 @@ def cmd_solve(args, *, demo: bool = False) -> int:
     import symsg.api as api
 
     t0 = time.perf_counter()
-    _check_strategy_target(args, getattr(args, "engine", api.DEFAULT_ENGINE))
+    _check_strategy_target(args)
     if demo:
         prob_path, spec_path = api.demo_paths()
         problem = api.load(prob_path, spec_path)

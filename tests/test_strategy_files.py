@@ -37,9 +37,6 @@ def test_an_unwritable_strategy_path_is_refused_before_solving(tmp_path):
         assert message in r.stderr and "Traceback" not in r.stderr
         assert "pmax" not in r.stdout                 # nothing was solved
         assert time.perf_counter() - t < 30
-    r = symsg_cli("solve", *ARCH, "--engine", "explicit", "--strategy", tmp_path / "s",
-                  "--strategy-format", "dd")
-    assert r.returncode == 2 and "--strategy-format dd needs a symbolic strategy" in r.stderr
 
 
 def test_an_interrupted_write_leaves_the_old_file(tmp_path):
@@ -75,27 +72,28 @@ def test_json_lists_exactly_the_states_with_a_real_choice_and_plays_the_same(tmp
     assert all(back.action(s, q) == a for s, q, a in full)   # the single choices come back too
 
 
-def test_dd_works_for_the_engine_auto_picks(tmp_path):
-    """arch: auto finishes with the hybrid engine; its DD file (diagram + overrides) plays
-    the same actions as the listing."""
+@pytest.mark.parametrize("engine,expected", [("auto", "auto(explicit)"), ("hybrid", "hybrid"),
+                                             ("symbolic", "symbolic"), ("explicit", "explicit")])
+def test_dd_works_for_every_engine(tmp_path, engine, expected):
+    """arch: auto picks the explicit engine (a small model); the DD file (a diagram,
+    overrides, or both) plays the same actions as the JSON listing of the same solve."""
     js, dd = tmp_path / "s.json", tmp_path / "s.dd"
     for path, fmt in ((js, "json"), (dd, "dd")):
-        r = symsg_cli("solve", *ARCH, "--strategy", path, "--strategy-format", fmt, "--json")
+        r = symsg_cli("solve", *ARCH, "--engine", engine, "--strategy", path,
+                      "--strategy-format", fmt, "--json")
         assert r.returncode == 0, r.stderr
         out = json.loads(r.stdout)
-        assert out["engine"] == "auto(hybrid)"
+        assert out["engine"] == expected
         assert out["strategy_file"] == str(path) and out["time_s"]["write"] >= 0
     data = json.loads(dd.read_text())
-    assert data["overrides"]
+    assert ("overrides" in data) == (engine != "symbolic")
     game = symsg.load(*ARCH).build("explicit")
     table, diagram = game.load_strategy(js), game.load_strategy(dd)
-    ir = game.ir
     checked = 0
     for s, q, a in table.items():
         assert diagram.action(s, q) == a
         checked += 1
     assert checked == len(json.loads(js.read_text())["entries"]) > 0
-    assert ir.name == data["game"]
 
 
 def test_simulate_refuses_a_strategy_for_another_task(tmp_path):

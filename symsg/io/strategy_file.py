@@ -12,10 +12,11 @@ The formats are documented for users in docs/strategy-format.md; in short:
   (``var``, ``low``, ``high``, ``value``, ``root``; ``var = -1`` at a leaf), the
   binary encoding (the DD variable of each bit of each IR variable and of the
   automaton state, most significant first) and ``actions`` (leaf ``k`` means
-  ``actions[k-1]``, leaf 0 no choice). A strategy of the hybrid engine adds
-  ``overrides``: the explicitly solved states (value indices, then ``q``) with
-  the index of their action, which take precedence over the diagram. Its size is
-  that of the diagram, not of the state space.
+  ``actions[k-1]``, leaf 0 no choice). ``overrides`` lists states (value
+  indices, then ``q``) with the index of their action, which take precedence
+  over the diagram: the hybrid engine's explicitly solved states, or every
+  robot state of an explicit strategy (whose diagram is then a constant). A
+  symbolic strategy's file has the size of its diagram, not of the state space.
 - DOT: a picture of a small strategy, not read back.
 
 ``task`` names what the strategy was computed for (problem, domain, spec, turn
@@ -188,34 +189,41 @@ def strategy_to_dot(game: Game, strategy) -> str:
     return "\n".join(lines) + "\n"
 
 
-def supports_dd(strategy) -> bool:
-    """Can ``strategy`` be written as a DD file (symbolic or hybrid engine)?"""
+def _diagram(strategy):
+    """The strategy's choice ADD (symbolic, or the symbolic part of a hybrid one), or None."""
     base = getattr(strategy, "symbolic", strategy)
-    return hasattr(base, "add") and hasattr(base, "ctx")
+    return base if hasattr(base, "add") and hasattr(base, "ctx") else None
 
 
 def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | None = None) -> dict:
-    """The DD file of a symbolic or hybrid strategy (see the module docstring)."""
-    if not supports_dd(strategy):
-        raise InputError("--strategy-format dd needs a strategy of the symbolic, hybrid or auto "
-                         "engine (this one is explicit)")
-    from symsg.dd.arrays import export
+    """The DD file of a strategy (see the module docstring).
 
-    symbolic = getattr(strategy, "symbolic", strategy)
-    nodes = export(symbolic.add)
-    enc = symbolic.ctx.enc
+    A symbolic strategy is its diagram; a hybrid one adds its explicitly solved states as
+    overrides; an explicit one (a model small enough for arrays) is a constant diagram and
+    every robot state as an override.
+    """
     names = [a.name for a in game.actions] + ["<deadlock>"]
     out = _header(game, DD_FORMAT, objective=objective, value=value, task=task)
-    out.update({
-        "encoding": {"state_bits": [list(enc.bits[i].cur) for i in range(len(game.variables))],
-                     "automaton_bits": list(enc.qbits)},
-        "actions": names,
-        "nodes": {"var": nodes.var.tolist(), "low": nodes.low.tolist(),
-                  "high": nodes.high.tolist(), "value": nodes.value.tolist(),
-                  "root": int(nodes.root)}})
-    if symbolic is not strategy:              # hybrid: the explicitly solved states
-        index = {n: k for k, n in enumerate(names)}
-        rows = [[*map(int, s), int(q), index[a]] for s, q, a in _hybrid_local(strategy)]
+    out["actions"] = names
+    symbolic = _diagram(strategy)
+    if symbolic is None:
+        out["encoding"] = {"state_bits": [[] for _ in game.variables], "automaton_bits": []}
+        out["nodes"] = {"var": [-1], "low": [0], "high": [0], "value": [0.0], "root": 0}
+        local = strategy.items()
+    else:
+        from symsg.dd.arrays import export
+
+        nodes = export(symbolic.add)
+        enc = symbolic.ctx.enc
+        out["encoding"] = {"state_bits": [list(enc.bits[i].cur) for i in range(len(game.variables))],
+                           "automaton_bits": list(enc.qbits)}
+        out["nodes"] = {"var": nodes.var.tolist(), "low": nodes.low.tolist(),
+                        "high": nodes.high.tolist(), "value": nodes.value.tolist(),
+                        "root": int(nodes.root)}
+        local = _hybrid_local(strategy) if symbolic is not strategy else ()
+    index = {n: k for k, n in enumerate(names)}
+    rows = [[*map(int, s), int(q), index[a]] for s, q, a in local]
+    if rows:
         out["overrides"] = rows
     return out
 
