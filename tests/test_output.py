@@ -26,8 +26,8 @@ def run(*args):
 def test_a_piped_run_logs_each_phase_in_order():
     r = run("solve", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf")
     assert r.returncode == 0, r.stderr
-    phases = re.findall(r"^symsg: (\S+) \(at [0-9.]+ s\)$", r.stderr, re.M)
-    assert phases[:3] == ["parse", "ground", "reach"], r.stderr
+    phases = re.findall(r"^symsg: (.+?) \(at [0-9.]+ s\)$", r.stderr, re.M)
+    assert phases[:2] == ["parse", "ground"] and len(phases) >= 3, r.stderr   # then the engine's
     assert len(phases) == len(set(phases))            # one line per phase, not per report
     quiet = run("solve", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf", "-q")
     assert quiet.returncode == 0 and quiet.stderr == ""
