@@ -14,8 +14,8 @@ ROOT = Path(__file__).resolve().parent.parent
 EX = ROOT / "examples"
 
 
-# Subprocesses run outside the source tree, so that they import the installed package (the
-# source tree's symsg/ lacks symsg.grammar and symsg.examples, which installation maps in).
+# Subprocesses run outside the source tree, as a user's would: they import the installed
+# package (tests/test_checkout.py runs the commands from the repository root).
 NEUTRAL = "/"
 
 
