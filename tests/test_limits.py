@@ -93,3 +93,25 @@ def test_the_deadline_never_fires_inside_a_destructor():
     finally:
         sys.unraisablehook = old_hook
     assert unraisable == []
+
+
+def test_the_time_limit_covers_parsing(monkeypatch, capsys):
+    """A phase no engine watches (here a parse that never ends) still stops at --timeout,
+    with exit code 3 and the phase named, also in the JSON object."""
+    import symsg.api
+    from symsg import progress
+
+    def endless_parse(*args, **kwargs):
+        progress.report("parse")
+        while True:
+            pass
+
+    monkeypatch.setattr(symsg.api, "load", endless_parse)
+    t = time.monotonic()
+    code = cli.main(["info", str(ARCH), "--timeout", "0.2", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 3, err
+    assert time.monotonic() - t < 5
+    data = json.loads(out)
+    assert data["limit"] == "time" and data["phase"] == "parse"
+    assert "time limit" in err and "Traceback" not in err
