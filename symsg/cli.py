@@ -622,6 +622,12 @@ EXIT_BROKEN_PIPE = 141     # 128 + SIGPIPE, as for any command whose reader stop
 
 def _handled(argv: list[str], state: dict) -> int:
     debug = "--debug" in argv
+
+    def limit(e: ResourceLimit) -> int:
+        _limit_report(e, getattr(state.get("progress"), "phase", None),
+                      state.get("json", "--json" in argv))
+        return 3
+
     try:
         return _run(argv, state)
     except SystemExit as e:  # --help / --version
@@ -630,26 +636,19 @@ def _handled(argv: list[str], state: dict) -> int:
         print(e.render(), file=sys.stderr)
         return 2
     except ResourceLimit as e:
-        tracker = state.get("progress")
-        _limit_report(e, getattr(tracker, "phase", None), state.get("json", "--json" in argv))
-        return 3
+        return limit(e)
     except MemoryError:
-        limit = state.get("max_memory")
-        tracker = state.get("progress")
-        what = (f"memory limit of {limit / 2**20:.0f} MiB reached" if limit else
-                "out of memory") + " (an allocation failed)"
-        _limit_report(MemoryLimit(what), getattr(tracker, "phase", None),
-                      state.get("json", "--json" in argv))
-        if not limit:
+        cap = state.get("max_memory")
+        code = limit(MemoryLimit((f"memory limit of {cap / 2**20:.0f} MiB reached" if cap else
+                                  "out of memory") + " (an allocation failed)"))
+        if not cap:
             print("symsg: try the symbolic engine, or --max-memory", file=sys.stderr)
-        return 3
+        return code
     except ImportError as e:
-        if state.get("max_memory") and "map" in str(e):    # a library loaded under the cap
-            _limit_report(MemoryLimit(f"memory limit of {state['max_memory'] / 2**20:.0f} MiB "
-                                      "reached (a library could not be loaded)"),
-                          getattr(state.get("progress"), "phase", None),
-                          state.get("json", "--json" in argv))
-            return 3
+        cap = state.get("max_memory")
+        if cap and "map" in str(e):          # a shared library loaded under the cap
+            return limit(MemoryLimit(f"memory limit of {cap / 2**20:.0f} MiB reached (a "
+                                     "library could not be loaded)"))
         return _internal(e, debug)
     except (KeyboardInterrupt, BrokenPipeError):
         raise
