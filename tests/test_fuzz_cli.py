@@ -2,7 +2,7 @@
 
 A seeded mutator edits the shipped examples (deletes, duplicates, inserts PDDL and LTLf
 tokens, odd bytes, truncates) and runs ``symsg info`` / ``solve`` / ``dfa`` in-process on
-the result. Whatever the input, the outcome is 0, 2 (a diagnostic) or 3 (a limit). The
+the result; random command lines (options with odd values) run on a copy of arch. Whatever the input, the outcome is 0, 2 (a diagnostic) or 3 (a limit). The
 default tier runs a few dozen cases; ``-m slow`` runs many more.
 """
 
@@ -86,12 +86,50 @@ def check(seed, tmp_path, capsys):
     assert "Exception ignored" not in report, report
 
 
-@pytest.mark.parametrize("seed", range(40))
+def seeds(default: int, slow: int):
+    """``default`` seeds for the default tier, then ``slow`` more marked slow."""
+    return [*range(default),
+            *(pytest.param(s, marks=pytest.mark.slow) for s in range(default, default + slow))]
+
+
+@pytest.mark.parametrize("seed", seeds(40, 2960))
 def test_mutated_examples_never_crash(seed, tmp_path, capsys):
     check(seed, tmp_path, capsys)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("seed", range(40, 3000))
-def test_mutated_examples_never_crash_many(seed, tmp_path, capsys):
-    check(seed, tmp_path, capsys)
+FLAGS = ["--engine", "--objective", "--epsilon", "--timeout", "--max-memory", "--strategy",
+         "--strategy-format", "--turns", "--domain", "--runs", "--steps", "--seed", "--human",
+         "--out", "--format", "--max-iterations", "--json", "--dot", "-q", "-v", "--unsound"]
+VALUES = ["", "0", "-1", "nan", "inf", "1e309", "abc", "0.5", "3", "explicit", "auto", "pmax",
+          "rmin", "dd", "json", "ratio:0:1", "ratio:2:1", "human-stop:2", "human-budget:-1",
+          "alternate,first=nobody", "/nonexistent/x", "\x00", "é"]
+
+
+def random_command(seed, tmp_path, capsys):
+    """Random options and values on a copy of arch (files written by the command, such as
+    --strategy or --out targets, land in the test's own folder or nowhere)."""
+    import shutil
+
+    rng = random.Random(1000 + seed)
+    arch = tmp_path / "arch"
+    shutil.copytree(EX / "arch", arch)
+    values = VALUES + [str(tmp_path), str(arch / "domain.pddl"), str(arch / "spec.ltlf"),
+                       str(tmp_path / "out"), str(arch / "problem.pddl")]
+    argv = [rng.choice(["solve", "info", "export", "dfa", "simulate", "demo", "nope"])]
+    if rng.random() < 0.8:
+        argv.append(str(arch / "problem.pddl"))
+    if rng.random() < 0.5:
+        argv.append(str(arch / "spec.ltlf"))
+    for _ in range(rng.randint(0, 4)):
+        argv += [rng.choice(FLAGS), rng.choice(values)]
+    if argv[0] in ("solve", "info"):
+        argv += ["--timeout", "30"]
+    code = cli.main(argv)
+    err = capsys.readouterr().err
+    assert code in (0, 2, 3), (argv, err)
+    assert "Traceback" not in err and "internal error" not in err, (argv, err)
+
+
+@pytest.mark.parametrize("seed", seeds(30, 570))
+def test_random_command_lines_never_crash(seed, tmp_path, capsys):
+    random_command(seed, tmp_path, capsys)
