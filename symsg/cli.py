@@ -185,7 +185,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "every engine); see docs/strategy-format.md")
     p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
                    help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM "
-                        "(default: none; the engines size themselves to the free memory)")
+                        "(default: no limit)")
     p.add_argument("--timeout", metavar="S", type=_seconds_arg,
                    help="time limit in seconds for the whole command (exit code 3 when hit)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
