@@ -1,10 +1,15 @@
-"""The ``symsg`` command line (contract: ARCHITECTURE.md "Command line").
+"""The ``symsg`` command line (the contract: docs/cli.md).
 
 Exit codes: 0 success, 2 bad input or usage (``path:line:col`` with a caret,
-no traceback), 3 a resource limit (memory or time; the current bounds are
+no traceback), 3 a limit (time, memory or iterations; the current bounds are
 printed when there are any), 1 an internal error (the traceback with
-``--debug``). ``--json`` prints exactly one JSON object on stdout; logs go to
-stderr.
+``--debug``), 130 interrupted, 141 stdout closed by its reader. ``--json``
+prints exactly one JSON object on stdout, also at exit code 3; logs and
+progress go to stderr.
+
+Only this module prints and chooses exit codes; the library raises
+(:mod:`symsg.errors`). The whole command runs under the process-wide limits of
+:mod:`symsg.limits`.
 """
 
 from __future__ import annotations
@@ -19,7 +24,9 @@ import signal
 import sys
 import time
 
-from symsg.errors import InputError, MemoryLimit, ResourceLimit, SymsgError, TimeLimit
+from symsg.errors import (InputError, IterationLimit, MemoryLimit, ResourceLimit, SymsgError,
+                          TimeLimit)
+from symsg.limits import Deadline, Interrupts, MemoryCap
 
 EXAMPLES = {
     "solve": "symsg solve examples/arch/problem.pddl examples/arch/spec.ltlf",
@@ -45,19 +52,53 @@ def _fmt(prog_help: str, example: str) -> str:
 
 
 def parse_size(text: str) -> int:
-    """``4G``, ``500M``, ``80%`` (of the machine's RAM) or bytes -> bytes."""
-    t = text.strip().upper()
+    """``4G``, ``500M``, ``80%`` (of the machine's RAM) or bytes -> bytes (positive)."""
+    t = str(text).strip().upper()
     try:
         if t.endswith("%"):
-            return int(float(t[:-1]) / 100 * total_memory())
-        mult = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
-        if t and t[-1] == "B":
-            t = t[:-1]
-        if t and t[-1] in mult:
-            return int(float(t[:-1]) * mult[t[-1]])
-        return int(float(t))
+            size = float(t[:-1]) / 100 * total_memory()
+        else:
+            mult = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
+            if t and t[-1] == "B":
+                t = t[:-1]
+            size = float(t[:-1]) * mult[t[-1]] if t and t[-1] in mult else float(t)
+        if not (math.isfinite(size) and size >= 1):
+            raise ValueError
+        return int(size)
+    except (ValueError, OverflowError):
+        raise UsageError(f"--max-memory: cannot read '{text}' as a positive size (e.g. 4G, "
+                         "500M, 80%)") from None
+
+
+def _size_arg(text: str) -> str:
+    """argparse type of --max-memory: validated now, converted by parse_size where used."""
+    try:
+        parse_size(text)
+    except UsageError as e:
+        raise argparse.ArgumentTypeError(e.message.split(": ", 1)[1]) from None
+    return text
+
+
+def _positive_int(text: str) -> int:
+    """argparse type of counts such as --runs: an integer >= 1."""
+    try:
+        value = int(text)
     except ValueError:
-        raise UsageError(f"--max-memory: cannot read '{text}' as a size (e.g. 4G, 500M, 80%)") from None
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not '{text}'")
+    return value
+
+
+def _seconds_arg(text: str) -> float:
+    """argparse type of --timeout: a positive, finite number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, not '{text}'")
+    return value
 
 
 def _epsilon(text: str) -> float:
@@ -68,16 +109,6 @@ def _epsilon(text: str) -> float:
     if not 0.0 < x < 1.0:       # also refuses nan and inf
         raise argparse.ArgumentTypeError(f"must be a number in (0, 1), not '{text}'")
     return x
-
-
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, not '{text}'")
-    return n
 
 
 def peak_rss_mb() -> float:
@@ -134,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _engine_arg(p)
     p.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
-                   help="default: rmin if the problem has :metric minimize (total-cost), else pmax")
+                   help="what to optimise; default: rmin if the problem has :metric minimize (total-cost), else pmax")
     p.add_argument("--epsilon", type=_epsilon, default=1e-6,
                    help="precision, a number in (0, 1): the certified bounds are at most "
                         "epsilon apart (relative above 1 for costs; default 1e-6)")
@@ -152,46 +183,61 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also solve the game with the robot fixed to its strategy (sound): "
                         "strategy_value and strategy_bounds in the output")
     p.add_argument("--strategy-format", choices=["json", "dot", "dd"], default="json",
-                   help="json: one entry per state; dot: a graph (small models); dd: the "
-                        "strategy's decision diagram (any size, symbolic engine)")
-    p.add_argument("--max-memory", metavar="SIZE", help="memory limit, e.g. 8G or 80%% (default 80%%)")
-    p.add_argument("--timeout", metavar="S", type=float, help="time limit in seconds")
+                   help="json: one entry per state where the robot has a choice; dot: a graph "
+                        "(small models); dd: the strategy's decision diagram (any size; "
+                        "every engine); see docs/strategy-format.md")
+    p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
+                   help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM "
+                        "(default: no limit)")
+    p.add_argument("--timeout", metavar="S", type=_seconds_arg,
+                   help="time limit in seconds for the whole command (exit code 3 when hit)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
 
     p = add("info", "Model statistics (states, choices, transitions, ...), no solving.")
     _common(p)
     _engine_arg(p)
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--timeout", metavar="S", type=float)
-    p.add_argument("--max-memory", metavar="SIZE")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--timeout", metavar="S", type=_seconds_arg,
+                   help="time limit in seconds (exit code 3 when hit)")
+    p.add_argument("--max-memory", metavar="SIZE", type=_size_arg,
+                   help="memory limit of the whole process, e.g. 8G, 500M or 80%% of the RAM")
     _verbosity(p)
 
     p = add("demo", "Solve the shipped arch example (paper section II).")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
 
     p = add("export", "Export the game (product with the task) as PRISM-games explicit files.")
     _common(p)
-    p.add_argument("--format", choices=["prism"], default="prism")
-    p.add_argument("--out", metavar="DIR", required=False, help="output folder")
+    p.add_argument("--format", choices=["prism"], default="prism",
+                   help="prism: PRISM-games explicit files (.sta .tra .lab .trew .props)")
+    p.add_argument("--out", metavar="DIR", required=False,
+                   help="output folder (created if missing; the files are listed on stdout)")
     _verbosity(p)
 
     p = add("dfa", "Print the minimal DFA of an LTLf task.")
     p.add_argument("spec", metavar="SPEC", nargs="?", help="LTLf file")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--json", action="store_true")
-    g.add_argument("--dot", action="store_true")
+    g.add_argument("--json", action="store_true",
+                   help="print the DFA as one JSON object (states, initial, accepting, atoms, "
+                        "transitions)")
+    g.add_argument("--dot", action="store_true", help="print the DFA as a Graphviz graph")
     _verbosity(p)
 
     p = add("simulate", "Play the robot's strategy against a human model.")
     _common(p)
     p.add_argument("--strategy", metavar="FILE", required=False, help="strategy file from solve --strategy")
-    p.add_argument("--human", choices=["random", "adversarial", "interactive"], default="random")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--steps", type=int, default=200, help="maximum actions per run (default 200)")
-    p.add_argument("--runs", type=int, default=1, help="Monte-Carlo runs (default 1: print the trace)")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--human", choices=["random", "adversarial", "interactive"], default="random",
+                   help="the human's behaviour: random (uniform over enabled actions), "
+                        "adversarial (the optimal counter-strategy), interactive (you choose); "
+                        "default random")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--steps", type=_positive_int, default=200,
+                   help="maximum actions per run (default 200)")
+    p.add_argument("--runs", type=_positive_int, default=1,
+                   help="Monte-Carlo runs (default 1: print the trace)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     _verbosity(p)
     return top
 
@@ -239,26 +285,17 @@ def _num(x):
     return x
 
 
-class _Deadline:
-    """A wall-clock guard around a whole command: SIGALRM raises TimeLimit between bytecodes."""
+# the whole command runs under symsg.limits.Deadline (main); inside a command it is a no-op
+_Deadline = Deadline
 
-    def __init__(self, seconds: float | None):
-        self.seconds = seconds
 
-    def __enter__(self):
-        if self.seconds and hasattr(signal, "SIGALRM"):
-            def fire(signum, frame):
-                raise TimeLimit(f"time limit of {self.seconds:g} s reached")
-            self._old = signal.signal(signal.SIGALRM, fire)
-            # the engines check the deadline themselves; this is the backstop
-            signal.setitimer(signal.ITIMER_REAL, self.seconds * 1.05 + 1.0)
-        return self
+def _check_strategy_target(args) -> None:
+    """Refuse an unwritable --strategy path before solving."""
+    if not getattr(args, "strategy", None):
+        return
+    from symsg.io.strategy_file import check_target
 
-    def __exit__(self, *exc):
-        if self.seconds and hasattr(signal, "SIGALRM"):
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, self._old)
-        return False
+    check_target(args.strategy)
 
 
 # ---------------------------------------------------------------- commands
@@ -267,6 +304,7 @@ def cmd_solve(args, *, demo: bool = False) -> int:
     import symsg.api as api
 
     t0 = time.perf_counter()
+    _check_strategy_target(args)
     if demo:
         prob_path, spec_path = api.demo_paths()
         problem = api.load(prob_path, spec_path)
@@ -285,20 +323,9 @@ def cmd_solve(args, *, demo: bool = False) -> int:
                          check_strategy=getattr(args, "check_strategy", False))
     strategy_written = None
     if getattr(args, "strategy", None):
-        from symsg.io.strategy_file import strategy_to_dd, strategy_to_dot, strategy_to_json
-
-        if res.strategy is None:
-            raise InputError("this engine produced no strategy to write")
-        if args.strategy_format == "dot":
-            text = strategy_to_dot(game.ir, res.strategy)
-        elif args.strategy_format == "dd":
-            text = json.dumps(strategy_to_dd(game.ir, res.strategy, objective=res.objective,
-                                             value=_num(res.value)))
-        else:
-            text = json.dumps(strategy_to_json(game.ir, res.strategy, objective=res.objective,
-                                               value=_num(res.value)), indent=1)
-        with open(args.strategy, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        t_write = time.perf_counter()
+        game.save_strategy(res, args.strategy, args.strategy_format)
+        res.time_s["write"] = time.perf_counter() - t_write
         strategy_written = args.strategy
     total = time.perf_counter() - t0
     out = {
@@ -317,6 +344,29 @@ def cmd_solve(args, *, demo: bool = False) -> int:
     if getattr(args, "json", False):
         print(json.dumps(out, default=str))
         return 0
+    _print_result(res, out, problem, total, strategy_written)
+    return 0
+
+
+#: why an expected cost is +inf (PRISM's convention, docs/semantics.md "Objectives")
+INFINITE_COST = {
+    "rmin": "the robot cannot make the task's satisfaction almost sure (probability 1 against "
+            "every human), and a play that never satisfies it costs +inf",
+    "rmax": "the robot can keep the task unsatisfied with positive probability, and a play "
+            "that never satisfies it costs +inf",
+}
+
+#: the phases in pipeline order, for the human-readable time line (others follow)
+PHASE_ORDER = ("parse", "ground", "build", "reach", "prob0", "prob1")
+
+
+def _count(n) -> str:
+    """A count for people: thousands separators (``1,234,567``); other values unchanged."""
+    return f"{n:,}" if isinstance(n, int) and not isinstance(n, bool) else str(n)
+
+
+def _print_result(res, out: dict, problem, total: float, strategy_written) -> None:
+    """The human-readable report of ``symsg solve`` (the JSON one is ``out``)."""
     obj = res.objective
     if res.certified and res.lower != res.upper:
         val = f"{res.value:.6g} in [{res.lower:.6g}, {res.upper:.6g}]"
@@ -324,18 +374,22 @@ def cmd_solve(args, *, demo: bool = False) -> int:
         val = f"{res.value:.6g}"
     cert = "certified" if res.certified else \
         "not certified: plain value iteration (--unsound), the error may exceed epsilon"
-    name = os.path.basename(problem.paths.get("problem") or "")
-    print(f"{name}: {obj} = {val}  ({cert})")
-    print(f"  game: {out['states']} states, {out['choices']} choices, {out['transitions']} "
-          f"transitions, {out['deadlocks']} deadlocks; product: {out['product_states']} states")
-    times = ", ".join(f"{k} {v:.3f}s" for k, v in res.time_s.items() if isinstance(v, (int, float)))
-    print(f"  engine: {res.engine}, {res.iterations} iterations; {times}; total {total:.3f}s")
+    print(f"{problem.problem.name}: {obj} = {val}  ({cert})")
+    if isinstance(res.value, float) and math.isinf(res.value) and obj in INFINITE_COST:
+        print(f"  {obj} is +inf: {INFINITE_COST[obj]}")
+    print(f"  game: {_count(out['states'])} states, {_count(out['choices'])} choices, "
+          f"{_count(out['transitions'])} transitions, {_count(out['deadlocks'])} deadlocks; "
+          f"product: {_count(out['product_states'])} states")
+    phases = {k: v for k, v in res.time_s.items() if isinstance(v, (int, float))}
+    ordered = [k for k in PHASE_ORDER if k in phases] + [k for k in phases if k not in PHASE_ORDER]
+    times = ", ".join(f"{k} {phases[k]:.3f}s" for k in ordered)
+    print(f"  engine: {res.engine}, {_count(res.iterations)} iterations; {times}; "
+          f"total {total:.3f}s")
     choice = res.stats.get("engine_choice")
     if isinstance(choice, dict) and choice.get("reason"):
         print(f"  engine choice: {choice['reason']}")
     if strategy_written:
         print(f"  strategy written to {strategy_written}")
-    return 0
 
 
 def cmd_info(args) -> int:
@@ -359,11 +413,12 @@ def cmd_info(args) -> int:
     if args.json:
         print(json.dumps(out, default=str))
         return 0
-    print(f"{problem.paths['problem']}: {stats.get('states')} states, {stats.get('choices')} "
-          f"choices, {stats.get('transitions')} transitions, {stats.get('deadlocks')} deadlocks")
-    print(f"  product with the task's DFA ({ir.automaton.num_states} states): "
-          f"{stats.get('product_states')} states")
-    print(f"  {len(ir.actions)} ground actions; {len(enc)} variables, "
+    print(f"{problem.problem.name}: {_count(stats.get('states'))} states, "
+          f"{_count(stats.get('choices'))} choices, {_count(stats.get('transitions'))} transitions, "
+          f"{_count(stats.get('deadlocks'))} deadlocks")
+    print(f"  product with the task's DFA ({_count(ir.automaton.num_states)} states): "
+          f"{_count(stats.get('product_states'))} states")
+    print(f"  {_count(len(ir.actions))} ground actions; {len(enc)} variables, "
           f"{sum(e['bits'] for e in enc)} bits:")
     for e in enc:
         print(f"    {e['name']:<24} {e['kind']:<8} {e['values']:>4} values {e['bits']:>3} bits")
@@ -372,14 +427,20 @@ def cmd_info(args) -> int:
 
 def cmd_export(args) -> int:
     _need(args, "out")
+    out = args.out
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise UsageError(f"--out {out}: is a file; give a folder (it is created if missing)")
     problem = _load(args)
     game = problem.build("explicit")
     _print_warnings(game, args.quiet)
     from symsg.io.prism import export_prism
 
-    files = export_prism(game.ir, args.out)
+    try:
+        files = export_prism(game.ir, out)
+    except OSError as e:
+        raise InputError(f"cannot write the PRISM files to {out}: {e.strerror or e}") from None
     if not args.quiet:
-        for f in files or []:
+        for f in (files or {}).values():
             print(f)
     return 0
 
@@ -406,14 +467,13 @@ def cmd_dfa(args) -> int:
 
 def cmd_simulate(args) -> int:
     from symsg import simulate as simmod
-    from symsg.io.strategy_file import load_strategy
 
     problem = _load(args)
     game = problem.build("explicit")
     _print_warnings(game, args.quiet)
     ir = game.ir
     rng = random.Random(args.seed)
-    robot = load_strategy(ir, args.strategy) if args.strategy else None
+    robot = game.load_strategy(args.strategy) if args.strategy else None
     if robot is None and args.human != "adversarial":
         raise UsageError("symsg simulate: --strategy FILE is needed (write one with "
                          "symsg solve ... --strategy FILE)")
@@ -448,8 +508,10 @@ def cmd_simulate(args) -> int:
     if args.json:
         print(json.dumps(out))
     else:
-        print(f"{wins}/{args.runs} runs satisfied the task: {wins / args.runs:.4f} "
-              f"(95% CI [{lo:.4f}, {hi:.4f}]) against a {args.human} human")
+        article = "an" if args.human[0] in "aeiou" else "a"
+        print(f"{_count(wins)}/{_count(args.runs)} runs satisfied the task: "
+              f"{wins / args.runs:.4f} (95% CI [{lo:.4f}, {hi:.4f}]) against {article} "
+              f"{args.human} human")
     return 0
 
 
@@ -457,56 +519,157 @@ COMMANDS = {"solve": cmd_solve, "info": cmd_info, "export": cmd_export, "dfa": c
             "simulate": cmd_simulate}
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    debug = "--debug" in argv
-    try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        _setup_logging(args)
-        from symsg import progress
+def _import_dd_without_networkx() -> None:
+    """Import ``dd`` with its optional networkx import blocked (the command's own process).
 
-        bar = progress.attach(not getattr(args, "quiet", False)
-                              and args.command in ("solve", "info", "demo", "export"))
-        try:
+    dd imports networkx, when installed, only for graph export helpers that symsg never
+    calls; it costs a large share of a small run's start-up. The block lasts for dd's
+    import only, so a later ``import networkx`` works as usual.
+    """
+    if "dd" in sys.modules or "networkx" in sys.modules:
+        return
+    sys.modules["networkx"] = None        # makes ``import networkx`` raise ImportError
+    try:
+        import dd.autoref  # noqa: F401
+        import dd.cudd  # noqa: F401
+    except ImportError:
+        pass                              # reported where symsg.dd needs it
+    finally:
+        if "networkx" in sys.modules and sys.modules["networkx"] is None:
+            del sys.modules["networkx"]
+
+
+def _preload(args) -> None:
+    """Import what a command needs before the memory cap (their mappings are not the run's)."""
+    if args.command in ("solve", "info", "demo"):
+        import importlib
+
+        import symsg.api as api
+
+        for name in ("numpy", "unicodedata", "symsg.frontend.pddl_parser", "symsg.frontend.pddl_check",
+                     "symsg.logic.spec", "symsg.logic.dfa", "symsg.model.build",
+                     "symsg.io.strategy_file"):
+            importlib.import_module(name)
+        api.engine_module(getattr(args, "engine", api.DEFAULT_ENGINE))
+
+
+def _limit_report(e: ResourceLimit, phase: str | None, want_json: bool) -> None:
+    kind = ("memory" if isinstance(e, MemoryLimit) else "time" if isinstance(e, TimeLimit)
+            else "iterations" if isinstance(e, IterationLimit) else None)
+    where = f" (during {phase})" if phase and "during" not in e.message else ""
+    print(f"symsg: resource limit{f' ({kind} limit)' if kind else ''}: {e.message}{where}",
+          file=sys.stderr)
+    partial = {k: _num(v) for k, v in (e.partial or {}).items()}
+    if partial:
+        print("symsg: partial result: " + json.dumps(partial, default=str), file=sys.stderr)
+    if want_json:
+        print(json.dumps({"status": "resource-limit", "error": "resource-limit", "limit": kind,
+                          "message": e.message, "phase": phase, **partial}, default=str))
+
+
+def _run(argv: list[str], state: dict) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    state["json"] = bool(getattr(args, "json", False))
+    _setup_logging(args)
+    from symsg import progress
+
+    mode = progress.mode_for(quiet=getattr(args, "quiet", False),
+                             verbose=getattr(args, "verbose", 0),
+                             long_running=args.command in ("solve", "info", "demo", "export"))
+    state["progress"] = tracker = progress.attach(mode)
+    try:
+        timeout = getattr(args, "timeout", None)
+        max_mem = parse_size(args.max_memory) if getattr(args, "max_memory", None) else None
+        state["max_memory"] = max_mem
+        if args.command != "dfa":
+            _import_dd_without_networkx()
+        if max_mem:
+            _preload(args)
+        with Interrupts(), Deadline(timeout), MemoryCap(max_mem):
             if args.command == "demo":
                 return cmd_solve(args, demo=True)
             return COMMANDS[args.command](args)
+    finally:
+        progress.detach(tracker)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The ``symsg`` command: returns the exit code (docs/cli.md, "Exit codes")."""
+    argv = sys.argv[1:] if argv is None else argv
+    state: dict = {}
+    try:
+        try:
+            code = _handled(argv, state)
         finally:
-            progress.detach(bar)
+            sys.stdout.flush()
+        return code
+    except BrokenPipeError:
+        # the reader went away (symsg ... | head): no traceback, and no second error when
+        # Python flushes stdout at exit (the recipe of Python's signal module documentation)
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass
+        return EXIT_BROKEN_PIPE
+    except KeyboardInterrupt:
+        print("symsg: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+EXIT_INTERRUPTED = 130     # 128 + SIGINT, as a shell reports a process stopped by Ctrl-C
+EXIT_BROKEN_PIPE = 141     # 128 + SIGPIPE, as for any command whose reader stopped reading
+
+
+def _handled(argv: list[str], state: dict) -> int:
+    debug = "--debug" in argv
+
+    def limit(e: ResourceLimit) -> int:
+        _limit_report(e, getattr(state.get("progress"), "phase", None),
+                      state.get("json", "--json" in argv))
+        return 3
+
+    try:
+        return _run(argv, state)
     except SystemExit as e:  # --help / --version
         return int(e.code or 0)
     except InputError as e:
         print(e.render(), file=sys.stderr)
         return 2
     except ResourceLimit as e:
-        print(f"symsg: resource limit: {e.message}", file=sys.stderr)
-        if e.partial:
-            print("symsg: partial result: " + json.dumps({k: _num(v) for k, v in e.partial.items()},
-                                                         default=str), file=sys.stderr)
-            if "--json" in argv:
-                print(json.dumps({"error": "resource-limit", "message": e.message,
-                                  **{k: _num(v) for k, v in e.partial.items()}}, default=str))
-        return 3
+        return limit(e)
     except MemoryError:
-        print("symsg: resource limit: out of memory (try the symbolic engine, or --max-memory)",
-              file=sys.stderr)
-        return 3
-    except KeyboardInterrupt:
-        print("symsg: interrupted", file=sys.stderr)
-        return 130
+        cap = state.get("max_memory")
+        code = limit(MemoryLimit((f"memory limit of {cap / 2**20:.0f} MiB reached" if cap else
+                                  "out of memory") + " (an allocation failed)"))
+        if not cap:
+            print("symsg: try the symbolic engine, or --max-memory", file=sys.stderr)
+        return code
+    except ImportError as e:
+        cap = state.get("max_memory")
+        if cap and "map" in str(e):          # a shared library loaded under the cap
+            return limit(MemoryLimit(f"memory limit of {cap / 2**20:.0f} MiB reached (a "
+                                     "library could not be loaded)"))
+        return _internal(e, debug)
+    except (KeyboardInterrupt, BrokenPipeError):
+        raise
     except SymsgError as e:
         print(e.render(), file=sys.stderr)
         return 1
-    except Exception as e:  # an internal error: say so, traceback only on request
-        if debug:
-            import traceback
+    except Exception as e:
+        return _internal(e, debug)
 
-            traceback.print_exc()
-        else:
-            print(f"symsg: internal error: {type(e).__name__}: {e} (run with --debug for the "
-                  "traceback)", file=sys.stderr)
-        return 1
+
+def _internal(e: Exception, debug: bool) -> int:
+    """An internal error: say so, the traceback only on request; exit code 1."""
+    if debug:
+        import traceback
+
+        traceback.print_exception(e)
+    else:
+        print(f"symsg: internal error: {type(e).__name__}: {e} (run with --debug for the "
+              "traceback)", file=sys.stderr)
+    return 1
