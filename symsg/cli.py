@@ -20,7 +20,6 @@ import logging
 import math
 import os
 import random
-import signal
 import sys
 import time
 
@@ -556,10 +555,11 @@ def _preload(args) -> None:
 def _limit_report(e: ResourceLimit, phase: str | None, want_json: bool) -> None:
     kind = ("memory" if isinstance(e, MemoryLimit) else "time" if isinstance(e, TimeLimit)
             else "iterations" if isinstance(e, IterationLimit) else None)
+    phase = (e.partial or {}).get("phase") or phase     # where the engine says it stopped
     where = f" (during {phase})" if phase and "during" not in e.message else ""
     print(f"symsg: resource limit{f' ({kind} limit)' if kind else ''}: {e.message}{where}",
           file=sys.stderr)
-    partial = {k: _num(v) for k, v in (e.partial or {}).items()}
+    partial = {k: _num(v) for k, v in (e.partial or {}).items() if k != "phase"}
     if partial:
         print("symsg: partial result: " + json.dumps(partial, default=str), file=sys.stderr)
     if want_json:
@@ -628,8 +628,14 @@ def _handled(argv: list[str], state: dict) -> int:
     debug = "--debug" in argv
 
     def limit(e: ResourceLimit) -> int:
-        _limit_report(e, getattr(state.get("progress"), "phase", None),
-                      state.get("json", "--json" in argv))
+        tracker = state.get("progress")
+        if not e.partial and tracker is not None:
+            # the backstop alarm stopped a phase between two of the engine's own checks:
+            # the bounds it reported last are still the current ones
+            fields = getattr(tracker, "fields", None) or {}
+            e.partial = {k: fields[k] for k in ("lower", "upper", "iterations")
+                         if fields.get(k) is not None}
+        _limit_report(e, getattr(tracker, "phase", None), state.get("json", "--json" in argv))
         return 3
 
     try:

@@ -250,11 +250,13 @@ def test_dd_strategy_file_gives_the_same_choices_as_the_json_listing(tmp_path):
 @needs_pipeline
 def test_timeout_exits_3_with_the_current_bounds(tmp_path):
     gen = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "generate.py"), "pickplace",
-                          "--objects", "3", "--locations", "7", "--scenario", "prob", "--lost", "0.02",
+                          "--objects", "3", "--locations", "9", "--scenario", "prob", "--lost", "0.02",
                           "--out", tmp_path], capture_output=True, text=True, cwd=NEUTRAL)
     assert gen.returncode == 0, gen.stderr
+    # 3 x 9: the phases before iteration take a fraction of the 3 s even on a loaded
+    # machine, the iteration several times more
     r = symsg("solve", tmp_path / "problem.pddl", tmp_path / "spec.ltlf", "--engine", "symbolic",
-              "--sound", "--timeout", "1.5", "--json")
+              "--sound", "--timeout", "3", "--json")
     assert r.returncode == 3, r.stderr
     assert "time limit" in r.stderr and "Traceback" not in r.stderr
     data = json.loads(r.stdout)

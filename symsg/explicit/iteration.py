@@ -19,11 +19,10 @@
   iteration from 0 computes the least fixpoint, which is the value unless the
   sub-game has *zero-cost end components* (:func:`zero_cost_end_components`):
   there the least fixpoint lets the cost minimiser idle for free, while a play
-  that never accepts costs +inf. In that case, and whenever ``sound=True``,
-  :func:`proper_cost_iteration` iterates down from the certified cost of a
-  proper strategy (which converges to the value, not to the least fixpoint), and
-  with ``sound`` the lower bound is raised on zero-cost end components, the dual
-  of deflation.
+  that never accepts costs +inf. So :func:`proper_cost_iteration` iterates down
+  from the certified cost of a proper strategy (which converges to the value, not
+  to the least fixpoint), and the lower bound is raised on zero-cost end
+  components, the dual of deflation; plain (unsound) solving reports the midpoint.
 """
 
 from __future__ import annotations
@@ -111,12 +110,15 @@ def bellman(sub: SubGame, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _check_time(deadline, it, lower, upper, init):
-    lo, up = float(lower[init]), float(upper[init])
-    report("iterate", iteration=it, lower=lo, upper=up, gap=up - lo if up != lo else 0.0)
+    """Report progress and stop at the deadline; ``upper`` None where no upper bound is
+    iterated (plain iteration: its iterate is a lower bound only)."""
+    lo = float(lower[init])
+    up = None if upper is None else float(upper[init])
+    report("iterate", iteration=it, lower=lo, upper=up,
+           gap=None if up is None else (up - lo if up != lo else 0.0))
     if deadline is not None and time.monotonic() > deadline:
         raise TimeLimit("time limit reached during value iteration",
-                        partial={"lower": float(lower[init]), "upper": float(upper[init]),
-                                 "iterations": it})
+                        partial={"lower": lo, "upper": up, "iterations": it})
 
 
 @dataclass
@@ -145,7 +147,7 @@ def value_iteration(sub: SubGame, x: np.ndarray, *, epsilon: float, relative: bo
         if not len(diff) or np.nanmax(diff) < epsilon:
             break
         if it % 64 == 0:
-            _check_time(deadline, it, x, x, init)
+            _check_time(deadline, it, x, None, init)
     log.info("value iteration: %d iterations on %d states", it, sub.size)
     return Iterated(x, x, it, False)
 
@@ -263,27 +265,13 @@ def interval_iteration(graph, sub: SubGame, lower: np.ndarray, upper: np.ndarray
 
 
 def cost_iteration(sub: SubGame, x: np.ndarray, *, epsilon: float, sound: bool,
-                   max_iterations: int, deadline: float | None, init: int, graph=None,
-                   proper: np.ndarray | None = None, zero_cost_ecs: bool = False) -> Iterated:
-    """Expected costs on the finite region (``x`` is 0 on targets, +inf outside).
-
-    With ``graph`` and ``proper`` (a proper strategy, see :func:`proper_cost_iteration`)
-    the two-sided iteration runs; without ``sound`` its midpoint is returned as the
-    value. Without them (older callers), plain iteration from 0 (the least fixpoint,
-    which is the value unless there are zero-cost end components), or with ``sound``
-    optimistic value iteration."""
+                   max_iterations: int, deadline: float | None, init: int, graph,
+                   proper: np.ndarray, zero_cost_ecs: bool = False) -> Iterated:
+    """Expected costs on the finite region (``x`` is 0 on targets, +inf outside): the
+    two-sided iteration of :func:`proper_cost_iteration` from the proper strategy
+    ``proper``; without ``sound`` its midpoint is returned as the value."""
     if sub.size == 0:
         return Iterated(x, x.copy(), 0, True)
-    if graph is None or proper is None:
-        if not sound and not zero_cost_ecs:
-            return value_iteration(sub, x, epsilon=epsilon, relative=True,
-                                   max_iterations=max_iterations, deadline=deadline, init=init)
-        if zero_cost_ecs:
-            raise ValueError("cost_iteration: zero-cost end components need the graph and a "
-                             "proper strategy")
-        return _optimistic_cost_iteration(sub, x, epsilon=epsilon,
-                                          max_iterations=max_iterations, deadline=deadline,
-                                          init=init)
     res = proper_cost_iteration(graph, sub, x, proper, epsilon=epsilon, sound=True,
                                 inflate=zero_cost_ecs, max_iterations=max_iterations,
                                 deadline=deadline, init=init)
@@ -296,46 +284,6 @@ def cost_iteration(sub: SubGame, x: np.ndarray, *, epsilon: float, sound: bool,
     with np.errstate(invalid="ignore"):
         mid = np.where(np.isinf(res.upper), res.upper, (res.lower + res.upper) / 2)
     return Iterated(mid, mid, res.iterations, False)
-
-
-def _optimistic_cost_iteration(sub: SubGame, x: np.ndarray, *, epsilon: float,
-                               max_iterations: int, deadline: float | None,
-                               init: int) -> Iterated:
-    """The previous sound cost iteration, kept for callers that pass no proper strategy:
-    optimistic value iteration (Hartmanns & Kaminski, CAV 2020): guess
-    ``U = L + max(eps, eps * L)`` once L has converged, verify ``B(U) <= U`` and keep
-    iterating both. Sound only without zero-cost end components (a pre-fixpoint is then
-    above the least fixpoint, which is the value); its guess may fail to verify when
-    zero-cost choices are present, hence :func:`proper_cost_iteration` in the engine."""
-    lower = x
-    upper: np.ndarray | None = None
-    it = 0
-    threshold = epsilon
-    while it < max_iterations:
-        it += 1
-        new, _ = bellman(sub, lower)
-        old = lower[sub.states]
-        lower[sub.states] = np.maximum(new, old)
-        if upper is not None:
-            up_new, _ = bellman(sub, upper)
-            upper[sub.states] = np.minimum(up_new, upper[sub.states])
-            if upper[init] - lower[init] <= epsilon * max(1.0, abs(lower[init])):
-                log.info("cost interval iteration: %d iterations on %d states", it, sub.size)
-                return Iterated(lower, upper, it, True)
-        else:
-            diff = np.abs(new - old) / np.maximum(1.0, np.abs(new))
-            if diff.max(initial=0.0) < threshold:
-                guess = lower.copy()
-                guess[sub.states] = lower[sub.states] + np.maximum(
-                    epsilon, epsilon * lower[sub.states])
-                check, _ = bellman(sub, guess)
-                if (check <= guess[sub.states]).all():
-                    upper = guess
-                else:
-                    threshold /= 10
-        if it % 64 == 0:
-            _check_time(deadline, it, lower, upper if upper is not None else lower, init)
-    return Iterated(lower, upper if upper is not None else np.full_like(lower, np.inf), it, False)
 
 
 # ---------------------------------------------------------------- zero-cost end components
@@ -396,7 +344,7 @@ def _proper_upper_bound(sub: SubGame, x: np.ndarray, proper: np.ndarray, *, epsi
         it += 1
         margin = min(2 * margin, 1.0)
         if it % 64 == 0:
-            _check_time(deadline, it, x, upper, init)
+            _check_time(deadline, it, x, None, init)      # the guess is not yet proven
     return np.where(np.isfinite(x), np.inf, x), it
 
 
@@ -460,7 +408,7 @@ def proper_cost_iteration(graph, sub: SubGame, x: np.ndarray, proper: np.ndarray
             if diff.max(initial=0.0) < epsilon:
                 break
         if (it - start) % 64 == 0:
-            _check_time(deadline, it, lower if sound else upper, upper, init)
+            _check_time(deadline, it, lower, upper if sound else None, init)
     log.info("cost iteration from a proper strategy: %d iterations on %d states%s", it,
              sub.size, f", {inflator.computed} zero-cost MEC decompositions"
              if inflator is not None else "")

@@ -546,7 +546,7 @@ def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper
     if not sound:
         while it < max_iterations:
             it += 1
-            ctx.check_time("iterate", {"lower": ctx.value_at_initial(upper), "iterations": it})
+            ctx.check_time("iterate", {"upper": ctx.value_at_initial(upper), "iterations": it})
             new = down(upper)
             if new.equal_sup_norm(upper, eps):
                 return new, new, it, False
