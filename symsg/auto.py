@@ -17,12 +17,12 @@ number of states. Then, for the numerical phase:
 2. the undecided ("maybe") set would not fit in memory as explicit arrays
    (estimated from its minterm count and the game's transitions per state,
    against ``max_memory`` or half of the memory available): symbolic;
-3. otherwise a short symbolic probe (value iteration from the same start as
-   the engines, at most :data:`PROBE_ITERATIONS` steps and a time share)
-   measures the value ADD: if it stays small (at most 1/:data:`COMPRESSION`
-   of the maybe states, growing by at most :data:`GROWTH` over the second
-   half of the probe) and a symbolic step costs no more than the predicted
-   explicit step, the symbolic engine continues from the probe's iterate;
+3. otherwise a short symbolic probe (the engine's chained sweeps from the same
+   start, at most :data:`PROBE_ITERATIONS` sweeps and a time share) measures the
+   value ADD: if it stays small (at most 1/:data:`COMPRESSION` of the maybe
+   states, growing by at most :data:`GROWTH` over the second half of the probe)
+   and a sweep costs no more than the :data:`JACOBI_PER_SWEEP` explicit steps it
+   replaces, the symbolic engine continues from the probe's iterate;
    otherwise the hybrid engine enumerates the maybe states and continues
    from the probe's iterate (a lower bound, so no work is lost).
 
@@ -41,6 +41,8 @@ import logging
 import math
 import time
 
+import numpy as np
+
 from symsg import explicit
 from symsg.errors import MemoryLimit, ResourceLimit
 from symsg.model import ir
@@ -56,7 +58,10 @@ PROBE_SHARE = 0.25           # ... taking at most this share of the time spent s
 PROBE_MIN_S = 0.5            # ... or this many seconds, whichever is larger
 COMPRESSION = 16             # value ADD "small": nodes <= maybe states / COMPRESSION
 GROWTH = 1.5                 # ... and nodes grew by at most this factor over the probe's 2nd half
-NS_PER_TRANSITION = 25.0     # explicit Bellman step cost per transition (measured, numpy)
+NS_PER_TRANSITION = 25.0     # explicit Bellman step cost per transition, quiet machine
+#: Jacobi steps of the explicit engine that one chained symbolic sweep replaces: on
+#: pickplace-lost a 1e-6 certified interval takes ~545 explicit iterations and ~55 sweeps
+JACOBI_PER_SWEEP = 8
 MEMORY_SHARE = 0.5           # share of the available memory the hybrid arrays may use
 
 
@@ -104,9 +109,10 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         avail = available_memory()
         budget = int(MEMORY_SHARE * avail) if max_memory is None else min(max_memory, avail)
         per_state = pipe.stats["transitions"] / max(1, pipe.stats["states"])
-        explicit_step = NS_PER_TRANSITION * 1e-9 * num * per_state
+        ns = explicit_ns_per_transition(int(num * per_state))
+        explicit_step = ns * 1e-9 * num * per_state
         measured = {"maybe_states": num, "hybrid_bytes_estimate": need, "memory_budget": budget,
-                    "explicit_step_s_estimate": explicit_step}
+                    "explicit_ns_per_transition": ns, "explicit_step_s_estimate": explicit_step}
         if need > budget:
             reason = (f"the {num} undecided states need ~{need >> 20} MiB as arrays, over the "
                       f"budget of {budget >> 20} MiB")
@@ -115,18 +121,20 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         # the probe
         limit = max(PROBE_MIN_S, PROBE_SHARE * (time.perf_counter() - t_start))
         t0 = time.perf_counter()
-        v, done, nodes = st.v0, 0, []
+        v, done, nodes, last = st.v0, 0, [], 0.0
         converged = False
         while done < PROBE_ITERATIONS:
+            t1 = time.perf_counter()
             v, k, converged, nn = pipe.symbolic_iterate(st, v, 1, epsilon=epsilon,
                                                         max_iterations=max_iterations - done)
+            last = time.perf_counter() - t1
             done += k
             nodes += nn
             if converged or (done >= 3 and nodes[-1] * COMPRESSION > num) \
                     or time.perf_counter() - t0 > limit:
                 break
         probe_s = time.perf_counter() - t0
-        step = probe_s / max(1, done)
+        step = last if done > 1 else probe_s     # the first sweep pays for warming caches
         half = nodes[len(nodes) // 2] if nodes else 1
         growth = nodes[-1] / max(1, half) if nodes else 1.0
         measured.update(probe_iterations=done, probe_value_nodes=nodes,
@@ -136,17 +144,18 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
                              max_iterations=max_iterations, check_strategy=check_strategy)
         small = nodes[-1] * COMPRESSION <= num and growth <= GROWTH
-        cheap = step <= max(explicit_step, 1e-4) * 2
+        cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
         if small and cheap:
             reason = (f"the value ADD stays small ({nodes[-1]} nodes for {num} undecided "
-                      f"states, growth x{growth:.2f}) and a symbolic step ({step * 1e3:.1f} ms) "
-                      f"is no slower than an explicit one (~{explicit_step * 1e3:.1f} ms)")
+                      f"states, growth x{growth:.2f}) and a symbolic sweep ({step * 1e3:.1f} ms) "
+                      f"costs at most the {JACOBI_PER_SWEEP} explicit steps it replaces "
+                      f"(~{explicit_step * 1e3:.1f} ms each)")
             return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
                              max_iterations=max_iterations, check_strategy=check_strategy)
         why = (f"the value ADD has {nodes[-1]} nodes for {num} undecided states "
                f"(growth x{growth:.2f})" if not small else
-               f"a symbolic step takes {step * 1e3:.1f} ms against ~{explicit_step * 1e3:.1f} ms "
-               f"explicit")
+               f"a symbolic sweep takes {step * 1e3:.1f} ms against {JACOBI_PER_SWEEP} explicit "
+               f"steps of ~{explicit_step * 1e3:.1f} ms")
         reason = f"{why}; the undecided states fit in memory (~{need >> 20} MiB)"
         try:
             res = pipe.finish_hybrid(st, "auto(hybrid)", epsilon=epsilon, sound=sound,
@@ -163,6 +172,25 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         if not exc.partial and pipe is not None:
             exc.partial = pipe.partial
         raise
+
+
+def explicit_ns_per_transition(transitions: int) -> float:
+    """What an explicit Bellman step costs per transition on this machine now: the
+    weighted ``np.bincount`` and ``np.maximum.reduceat`` of ``explicit.iteration.bellman``
+    timed on random arrays of up to 2^20 transitions (a few ms). Measured, because the
+    symbolic probe it is compared with runs under the same load; never below
+    :data:`NS_PER_TRANSITION`."""
+    n = max(1 << 12, min(int(transitions), 1 << 20))
+    rng = np.random.default_rng(0)
+    succ = rng.integers(0, n // 2, n)
+    prob = rng.random(n)
+    x = rng.random(n // 2)
+    choice = np.sort(rng.integers(0, n // 2, n))
+    starts = np.arange(0, n // 2, 4)
+    t = time.perf_counter()
+    cv = np.bincount(choice, weights=prob * x[succ], minlength=n // 2)
+    np.maximum.reduceat(cv, starts)
+    return max(NS_PER_TRANSITION, (time.perf_counter() - t) * 1e9 / n)
 
 
 def _explicit(game: ir.Game, objective: str, why: str, **kw) -> Result:

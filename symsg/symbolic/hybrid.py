@@ -48,7 +48,7 @@ from symsg.model.solution import Result, check_objective
 
 from . import engine as sym_engine
 from .engine import Stage
-from . import qvalues, reach, strategy
+from . import iteration, reach, strategy
 from .context import Context
 
 log = logging.getLogger(__name__)
@@ -86,6 +86,7 @@ class Pipeline:
         self.stats.update(sym_engine._structure_stats(self.ctx))
         self.stages = self.stats["dd_nodes"]
         self.partial: dict = {}
+        self._sweep = None            # the probe's iteration.Sweeps, built on first use
 
     # ------------------------------------------------------------ phases
     def _timed(self, phase: str, fn, *args, **kw):
@@ -156,9 +157,12 @@ class Pipeline:
 
     def symbolic_iterate(self, st: Stage, v, iterations: int, *, epsilon: float,
                          max_iterations: int):
-        """Plain symbolic iteration from ``v`` for at most ``iterations`` steps:
-        returns (value ADD, iterations done, converged, node count per iteration)."""
-        ctx, m = self.ctx, self.ctx.m
+        """Plain symbolic iteration from ``v`` for at most ``iterations`` sweeps (the
+        chained sweeps the symbolic engine runs): returns (value ADD, sweeps done,
+        converged, node count per sweep)."""
+        ctx = self.ctx
+        if self._sweep is None:
+            self._sweep = iteration.Sweeps(ctx, st.maybe, st.guards, st.maxer, st.reward)
         nodes: list[int] = []
         t0 = time.perf_counter()
         done = 0
@@ -166,11 +170,12 @@ class Pipeline:
         while done < min(iterations, max_iterations):
             done += 1
             ctx.check_time("iterate", {"lower": ctx.value_at_initial(v), "iterations": done})
-            new = m.ite(st.maybe, qvalues.bellman(ctx, v, st.guards, st.maxer, st.reward), v)
+            new = self._sweep(v)
             nodes.append(new.node_count())
             if new.equal_sup_norm(v, epsilon):
                 v, converged = new, True
                 break
+            iteration.refine_grid(ctx, self._sweep, v, new)   # approximate, as the engine's
             v = new
         self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
         return v, done, converged, nodes

@@ -161,7 +161,7 @@ GRID_MAX = 60
 ROUND_MIN_NODES = 10_000
 
 
-def _refine_grid(ctx, sweep: Sweeps, old, new) -> None:
+def refine_grid(ctx, sweep: Sweeps, old, new) -> None:
     """Set ``sweep.grid`` to the coarsest ``k`` (never coarser than before) with
     ``2**-k <= 2**-GRID_BELOW_CHANGE * max |new - old|``."""
     change = (new - old).max(old - new)
@@ -214,7 +214,7 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
         if new.equal_sup_norm(v, eps):
             return new, it, True
         if approximate and sweep.mode != "jacobi":
-            _refine_grid(ctx, sweep, v, new)
+            refine_grid(ctx, sweep, v, new)
         v = new
     return v, it, False
 
@@ -389,7 +389,7 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
             log.info("interval iteration: bounds stationary at [%g, %g]; not certified", lo, up)
             return lower, upper, it, False
         if sweep.mode != "jacobi":
-            _refine_grid(ctx, sweep, lower, new_lower)
+            refine_grid(ctx, sweep, lower, new_lower)
         lower, upper = new_lower, new_upper
 
 
