@@ -157,3 +157,58 @@ def test_language_equivalence_with_ltlf2dfa(text):
                 seen.add(pair)
                 todo.append(pair)
     assert len({p for p, _ in seen} | {ours.initial}) == ours.num_states
+
+
+def uright(n: int) -> str:
+    text = f"p{n}"
+    for i in range(n - 1, 0, -1):
+        text = f"p{i} U ({text})"
+    return text
+
+
+def _progression_states(text: str) -> int:
+    from symsg.logic.ltlf_ast import atoms
+    from symsg.logic.progression import Progression, atom_manager, progression_automaton
+    from symsg.logic.simplify import nnf, simplify
+
+    f = simplify(nnf(simplify(parse_ltlf(text))))
+    names = tuple(sorted(atoms(f)))
+    bdd, var_of = atom_manager(names)
+    return progression_automaton(Progression(bdd, var_of, f), names).num_states
+
+
+@pytest.mark.parametrize("n", [3, 6, 13, 20])
+def test_nested_until_is_minimal_during_progression(n):
+    # p1 U (p2 U ... U pn): the minimal DFA remembers the lowest i whose p_i U ... is
+    # still open (n - 1 values), plus the initial state and the accepting and
+    # rejecting sinks: n + 1 states. Progression must not visit the 2^(n-1) + 1
+    # combinations of open obligations.
+    assert ltlf_to_dfa(parse_ltlf(uright(n))).num_states == n + 1
+    assert _progression_states(uright(n)) <= n + 2
+
+
+def test_nested_until_agrees_with_semantics_on_all_short_traces():
+    f = parse_ltlf(uright(4))
+    dfa = ltlf_to_dfa(f)
+    for t in all_traces(("p1", "p2", "p3", "p4"), 3):
+        assert dfa.accepts(t) == holds(f, t)
+
+
+def test_conjunction_of_always_eventually_stays_small():
+    # on finite traces G F p holds iff p holds at the last position, so the
+    # conjunction accepts the traces whose last letter has every p_i: the initial
+    # state is the "last letter lacks some p_i" state, and one accepting state
+    f = parse_ltlf(" & ".join(f"G F p{i}" for i in range(30)))
+    dfa = ltlf_to_dfa(f)
+    assert dfa.num_states == 2
+    full = frozenset(f"p{i}" for i in range(30))
+    assert dfa.accepts([frozenset(), full]) and not dfa.accepts([full, frozenset({"p0"})])
+
+
+def test_conjunction_of_eventualities_counts_its_transitions():
+    # a state is the set of goals seen; from a state with j goals open every
+    # subset of them can be seen next, so 2^j targets: sum_j C(k, j) 2^j = 3^k edges
+    k = 9
+    dfa = ltlf_to_dfa(parse_ltlf(" & ".join(f"F a{i}" for i in range(k))))
+    assert dfa.num_states == 2 ** k and len(dfa.transitions) == 3 ** k
+    assert len({(s, t) for s, t, _ in dfa.transitions}) == 3 ** k

@@ -14,11 +14,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symsg.logic.dfa import ltlf_to_dfa
+from symsg.logic.dfa_export import guard_texts
 from symsg.logic.ltlf_ast import (LAlways, LAnd, LAtom, LEquiv, LEventually, LFalse, LImplies,
                                   LLast, LNext, LNot, LOr, LRelease, LTrue, LUntil, LWeakNext,
                                   LWeakUntil)
 from symsg.logic.ltlf_parser import parse_ltlf
 from symsg.logic.printer import to_text
+from symsg.logic.progression import implies
 from symsg.logic.simplify import nnf, simplify
 
 ATOMS = ("a", "b", "c", "d")
@@ -187,5 +189,30 @@ def test_simplify_is_idempotent_and_round_trips(f):
 @SETTINGS
 @given(formulas(3))
 def test_dfa_guards_reparse(f):
-    for _, _, g in ltlf_to_dfa(f).transitions:
+    dfa = ltlf_to_dfa(f)
+    for (_, _, g), text in zip(dfa.transitions, guard_texts(dfa)):
         assert parse_ltlf(to_text(g)) == g
+        assert text == to_text(g)          # the exporters' printed guard is the printer's
+
+
+def _implication_pairs():
+    """Pairs of NNF formulas, half of them built so that the first implies the second."""
+    sub = formulas(2, ("a", "b", "c")).map(lambda f: simplify(nnf(f)))
+    built = st.one_of(
+        st.builds(lambda f, h: (f, LUntil(h, f)), sub, sub),
+        st.builds(lambda f, h: (LUntil(h, f), LEventually(f)), sub, sub),
+        st.builds(lambda f, h: (f, LOr((h, f))), sub, sub),
+        st.builds(lambda f, h: (LAlways(f), LRelease(h, f)), sub, sub),
+        st.builds(lambda f, h: (LNext(LAnd((f, h))), LWeakNext(f)), sub, sub))
+    return st.one_of(st.tuples(sub, sub), built)
+
+
+@SETTINGS
+@given(_implication_pairs(), st.lists(traces(("a", "b", "c")), min_size=1, max_size=6))
+def test_syntactic_implication_is_sound(pair, ts):
+    f, g = pair
+    if not implies(f, g):
+        return
+    for t in ts:
+        for i in range(len(t)):
+            assert not holds(f, t, i) or holds(g, t, i), (to_text(f), to_text(g), t, i)

@@ -1,8 +1,8 @@
 """The minimal DFA of an LTLf formula, with propositional guards.
 
-``ltlf_to_dfa`` = progression (:mod:`symsg.logic.progression`) + minimisation
-(:mod:`symsg.logic.minimise`) + guards printed back as small formulas
-(:mod:`symsg.logic.guards`).  The DFA reads a trace letter by letter starting
+``ltlf_to_dfa`` = progression and minimisation (:mod:`symsg.logic.progression`;
+conjunctions and disjunctions as minimised products, :mod:`symsg.logic.minimise`)
++ guards printed back as small formulas (:mod:`symsg.logic.guards`).  The DFA reads a trace letter by letter starting
 in ``initial`` *before* the first letter, so the first letter is the label of
 the initial game state and the initial state accepts nothing (traces are
 non-empty); the product's initial state is ``(s0, delta(q0, L(s0)))``.
@@ -20,11 +20,12 @@ from dataclasses import dataclass, field
 
 from symsg.errors import InputError
 from symsg.logic.dfa_export import dfa_to_dot, dfa_to_json  # noqa: F401  (re-exported)
-from symsg.logic.guards import bdd_to_formula
-from symsg.logic.ltlf_ast import Formula, eval_prop
-from symsg.logic.minimise import minimise
-from symsg.logic.printer import to_text
-from symsg.logic.progression import progression_automaton
+from symsg.logic.diagrams import Diagrams, LetterAutomaton
+from symsg.logic.guards import GuardPrinter
+from symsg.logic.ltlf_ast import Formula, LAnd, LOr, atoms, eval_prop
+from symsg.logic.minimise import minimise, product
+from symsg.logic.progression import Progression, atom_manager, progression_automaton
+from symsg.logic.simplify import nnf, simplify
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +42,8 @@ class DFA:
     initial: State
     accepting: frozenset[State]
     transitions: tuple[tuple[State, State, Guard], ...]
+    #: ``guard_text`` of each transition's guard, when known (printing is then free)
+    texts: tuple[str, ...] = field(default=(), compare=False, repr=False)
     _out: tuple[tuple[tuple[State, Guard], ...], ...] = field(init=False, compare=False,
                                                               repr=False)
 
@@ -71,26 +74,47 @@ class DFA:
         return q in self.accepting
 
 
+def minimal_automaton(formula: Formula, atoms: tuple[str, ...], bdd=None, var_of=None,
+                      diagrams: Diagrams | None = None, prefix: str = "t") -> LetterAutomaton:
+    """The minimal DFA of an NNF-simplified formula over ``atoms`` (sorted; level i = atoms[i]).
+
+    A top-level conjunction (disjunction) is the minimised product of its
+    arguments' minimal DFAs, folded one argument at a time, smallest first
+    (:mod:`symsg.logic.minimise`); anything else is progressed as a whole.
+    """
+    if bdd is None:
+        bdd, var_of = atom_manager(atoms)
+    diagrams = Diagrams() if diagrams is None else diagrams
+    if isinstance(formula, (LAnd, LOr)) and len(formula.args) > 1:
+        parts = [minimal_automaton(g, atoms, bdd, var_of, diagrams, f"{prefix}{i}_")
+                 for i, g in enumerate(formula.args)]
+        parts.sort(key=lambda p: p.num_states)
+        aut = parts[0]
+        for p in parts[1:]:
+            aut = minimise(product(aut, p, conjunction=isinstance(formula, LAnd)))
+        return aut
+    prog = Progression(bdd, var_of, formula, prefix)
+    return minimise(progression_automaton(prog, atoms, diagrams))
+
+
+def to_dfa(aut: LetterAutomaton) -> "DFA":
+    """A letter automaton with its guards printed as small formulas (sorted per state)."""
+    printer = GuardPrinter(aut)
+    rows = [(s, r) for s in range(aut.num_states) for r in printer.rows(s)]
+    return DFA(atoms=aut.atoms, num_states=aut.num_states, initial=0,
+               accepting=frozenset(i for i, acc in enumerate(aut.accepting) if acc),
+               transitions=tuple((s, t, g) for s, (_, t, g) in rows),
+               texts=tuple(text for _, (text, _, _) in rows))
+
+
 def ltlf_to_dfa(formula: Formula) -> DFA:
     """The minimal complete DFA accepting exactly the finite traces that satisfy ``formula``."""
     t0 = time.perf_counter()
-    aut = progression_automaton(formula)
+    f = simplify(nnf(simplify(formula)))
+    aut = minimal_automaton(f, tuple(sorted(atoms(formula))))
     t1 = time.perf_counter()
-    aut = minimise(aut)
+    dfa = to_dfa(aut)
     t2 = time.perf_counter()
-    name_of = aut.name_of
-    transitions = []
-    memo: dict = {}
-    for src, out in enumerate(aut.edges):
-        rows = [(src, dst, bdd_to_formula(aut.bdd, guard, name_of, memo))
-                for dst, guard in out.items()]
-        rows.sort(key=lambda r: (to_text(r[2]), r[1]))
-        transitions.extend(rows)
-    dfa = DFA(atoms=aut.atoms, num_states=len(aut.accepting), initial=0,
-              accepting=frozenset(i for i, acc in enumerate(aut.accepting) if acc),
-              transitions=tuple(transitions))
-    t3 = time.perf_counter()
-    log.info("ltlf_to_dfa: %d states, %d transitions, %d atoms "
-             "(progression %.3fs, minimise %.3fs, guards %.3fs)", dfa.num_states,
-             len(dfa.transitions), len(dfa.atoms), t1 - t0, t2 - t1, t3 - t2)
+    log.info("ltlf_to_dfa: %d states, %d transitions, %d atoms (automaton %.3fs, guards %.3fs)",
+             dfa.num_states, len(dfa.transitions), len(dfa.atoms), t1 - t0, t2 - t1)
     return dfa

@@ -12,10 +12,17 @@ import json
 from typing import TYPE_CHECKING
 
 from symsg.errors import InputError
-from symsg.logic.printer import to_text
+from symsg.logic.guards import guard_text
 
 if TYPE_CHECKING:  # dfa.py re-exports these functions, so import it lazily
     from symsg.logic.dfa import DFA
+
+
+def guard_texts(dfa: "DFA") -> tuple[str, ...]:
+    """The printed guard of every transition, in order."""
+    if len(dfa.texts) == len(dfa.transitions):
+        return dfa.texts
+    return tuple(guard_text(g) for _, _, g in dfa.transitions)
 
 
 def dfa_to_json(dfa: "DFA") -> dict:
@@ -25,8 +32,8 @@ def dfa_to_json(dfa: "DFA") -> dict:
         "initial": dfa.initial,
         "accepting": sorted(dfa.accepting),
         "atoms": list(dfa.atoms),
-        "transitions": [{"from": src, "to": dst, "guard": to_text(guard)}
-                        for src, dst, guard in dfa.transitions],
+        "transitions": [{"from": src, "to": dst, "guard": text}
+                        for (src, dst, _), text in zip(dfa.transitions, guard_texts(dfa))],
     }
 
 
@@ -43,8 +50,8 @@ def dfa_to_dot(dfa: "DFA", name: str = "dfa") -> str:
         shape = "doublecircle" if q in dfa.accepting else "circle"
         lines.append(f"  {q} [shape={shape}];")
     lines.append(f"  __start -> {dfa.initial};")
-    for src, dst, guard in dfa.transitions:
-        lines.append(f"  {src} -> {dst} [label={_dot_string(to_text(guard))}];")
+    for (src, dst, _), text in zip(dfa.transitions, guard_texts(dfa)):
+        lines.append(f"  {src} -> {dst} [label={_dot_string(text)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 

@@ -1,0 +1,124 @@
+"""Benchmark: what ``symsg dfa SPEC --json`` computes, on the scalable families of the
+task-automata issue.
+
+Families (n = size parameter):
+  conj n      F a1 & ... & F an                    2^n states, 3^n transitions
+  uright n    p1 U (p2 U (... U pn))               n + 1 states
+  seq n       F(a1 & F(a2 & ... F an))             n + 1 states
+  gfand n     G F p1 & ... & G F pn                2 states (the last letter has every p_i)
+  counter n   an n-bit counter that must reach all ones (SYNTCOMP-like)
+  response n  G(r1 -> F g1) & ... & G(rn -> F gn)
+
+Each instance runs in a child process (``--timeout`` seconds at most) and
+records the time of the minimal DFA and of its JSON (the two phases of
+``symsg dfa --json``), states and transitions; where LTLf2DFA and MONA are
+installed (optional, never a dependency), their time and states too.
+Results go to benchmarks/results/dfa.csv. Usage:
+
+    python benchmarks/dfa.py [--timeout 60] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import multiprocessing as mp
+import pathlib
+import sys
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from ltlf2dfa import conj, response, seq, theirs  # noqa: E402  (sibling benchmark)
+
+RESULTS = pathlib.Path(__file__).parent / "results"
+
+
+def uright(n: int) -> str:
+    text = f"p{n}"
+    for i in range(n - 1, 0, -1):
+        text = f"p{i} U ({text})"
+    return text
+
+
+def gfand(n: int) -> str:
+    return " & ".join(f"G F p{i}" for i in range(1, n + 1))
+
+
+def counter(n: int) -> str:
+    """Bits b0..b(n-1) start at 0, count up by one per step, and must reach all ones."""
+    start = " & ".join(f"!b{i}" for i in range(n))
+    flips = []
+    for i in range(n):
+        carry = " & ".join(f"b{j}" for j in range(i)) or "true"
+        flips.append(f"(X b{i} <-> !(b{i} <-> ({carry})))")
+    done = " & ".join(f"b{i}" for i in range(n))
+    return f"{start} & G(X true -> {' & '.join(flips)}) & F({done})"
+
+
+def instances(quick: bool):
+    sizes = {"conj": (4, 8, 12), "uright": (5, 10, 13, 20), "seq": (5, 10, 20),
+             "gfand": (5, 11, 20), "counter": (3, 5, 7), "response": (3, 5, 7)}
+    if quick:
+        sizes = {k: v[:2] for k, v in sizes.items()}
+    build = {"conj": conj, "uright": uright, "seq": seq, "gfand": gfand, "counter": counter,
+             "response": response}
+    for family, ns in sizes.items():
+        for n in ns:
+            yield family, n, build[family](n)
+
+
+def _measure(text: str, out) -> None:
+    from symsg.logic.dfa import ltlf_to_dfa
+    from symsg.logic.dfa_export import dfa_to_json
+    from symsg.logic.ltlf_parser import parse_ltlf
+
+    t0 = time.perf_counter()
+    dfa = ltlf_to_dfa(parse_ltlf(text))
+    t1 = time.perf_counter()
+    json.dumps(dfa_to_json(dfa))
+    t2 = time.perf_counter()
+    out.put({"dfa_s": round(t1 - t0, 4), "json_s": round(t2 - t1, 4),
+             "states": dfa.num_states, "transitions": len(dfa.transitions)})
+
+
+def measure(text: str, timeout: float) -> dict:
+    out = mp.Queue()
+    p = mp.Process(target=_measure, args=(text, out))
+    p.start()
+    p.join(timeout)
+    if p.is_alive():
+        p.terminate()
+        p.join()
+        return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
+                "status": "timeout"}
+    if p.exitcode != 0:
+        return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
+                "status": f"exit {p.exitcode}"}
+    return {**out.get(), "status": "ok"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--timeout", type=float, default=60.0)
+    ap.add_argument("--quick", action="store_true", help="the two smallest sizes per family")
+    ap.add_argument("--out", type=pathlib.Path, default=RESULTS)
+    args = ap.parse_args()
+    rows = []
+    for family, n, text in instances(args.quick):
+        row = {"family": family, "n": n, **measure(text, args.timeout)}
+        t_mona, s_mona = theirs(text)
+        row.update({"ltlf2dfa_s": t_mona, "ltlf2dfa_states": s_mona, "formula": text})
+        rows.append(row)
+        print(f"{family:9s} n={n:2d} {row['status']:8s} states={row['states']} "
+              f"transitions={row['transitions']} dfa={row['dfa_s']}s json={row['json_s']}s",
+              flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with open(args.out / "dfa.csv", "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()

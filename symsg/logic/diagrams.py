@@ -1,0 +1,147 @@
+"""Letter diagrams: a DFA's transition function as shared decision diagrams over the atoms.
+
+A state's outgoing transitions are one reduced, ordered decision diagram
+over the atoms (level i tests atom i) whose leaves are target states: the
+letters that reach a leaf are the paths to it, so the guards of one state
+are disjoint and cover every letter by construction. All diagrams of a
+construction live in one hash-consed table (:class:`Diagrams`), so equal
+transition functions are equal node ids. Products, minimisation signatures
+and guards are then dictionary operations on node ids, with no Boolean
+operation per edge: a DFA of 4,096 states and 531,441 transitions costs
+about one table look-up per diagram node.
+
+Node ids: an inner node is an index >= 0 into ``nodes``; the leaf of state t
+is ``-1 - t``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+Cube = tuple[tuple[int, bool], ...]      # (atom level, value), levels increasing
+
+
+def leaf(t: int) -> int:
+    return -1 - t
+
+
+def target(n: int) -> int:
+    return -1 - n
+
+
+class Diagrams:
+    """The unique table of inner nodes ``(level, low, high)``."""
+
+    def __init__(self) -> None:
+        self.nodes: list[tuple[int, int, int]] = []
+        self.table: dict[tuple[int, int, int], int] = {}
+
+    def mk(self, level: int, lo: int, hi: int) -> int:
+        """The reduced node testing atom ``level``: ``lo`` when false, ``hi`` when true."""
+        if lo == hi:
+            return lo
+        key = (level, lo, hi)
+        n = self.table.get(key)
+        if n is None:
+            n = self.table[key] = len(self.nodes)
+            self.nodes.append(key)
+        return n
+
+    def relabel(self, root: int, rename: Callable[[int], int], memo: dict[int, int]) -> int:
+        """The diagram with every leaf t replaced by leaf ``rename(t)`` (lows first)."""
+        if root < 0:
+            return leaf(rename(-1 - root))
+        r = memo.get(root)
+        if r is None:
+            level, lo, hi = self.nodes[root]
+            a = self.relabel(lo, rename, memo)
+            r = memo[root] = self.mk(level, a, self.relabel(hi, rename, memo))
+        return r
+
+    def product(self, a: int, b: int, pair: Callable[[int, int], int],
+                memo: dict[tuple[int, int], int]) -> int:
+        """The diagram reading both: leaf ``pair(t, u)`` where ``a`` leads to t, ``b`` to u."""
+        if a < 0 and b < 0:
+            return leaf(pair(-1 - a, -1 - b))
+        key = (a, b)
+        r = memo.get(key)
+        if r is not None:
+            return r
+        la = self.nodes[a][0] if a >= 0 else 1 << 30
+        lb = self.nodes[b][0] if b >= 0 else 1 << 30
+        level = min(la, lb)
+        a0, a1 = (self.nodes[a][1], self.nodes[a][2]) if la == level else (a, a)
+        b0, b1 = (self.nodes[b][1], self.nodes[b][2]) if lb == level else (b, b)
+        lo = self.product(a0, b0, pair, memo)
+        r = memo[key] = self.mk(level, lo, self.product(a1, b1, pair, memo))
+        return r
+
+    def targets(self, root: int) -> list[int]:
+        """The leaves reachable from ``root``, as states, in first-visit order (lows first)."""
+        out: dict[int, None] = {}
+        seen: set[int] = set()
+        stack = [root]
+        while stack:
+            n = stack.pop()
+            if n < 0:
+                out.setdefault(-1 - n, None)
+            elif n not in seen:
+                seen.add(n)
+                _, lo, hi = self.nodes[n]
+                stack.append(hi)
+                stack.append(lo)
+        return list(out)
+
+    def path_count(self, root: int, memo: dict[int, int]) -> int:
+        if root < 0:
+            return 1
+        r = memo.get(root)
+        if r is None:
+            _, lo, hi = self.nodes[root]
+            r = memo[root] = self.path_count(lo, memo) + self.path_count(hi, memo)
+        return r
+
+    def paths(self, root: int) -> dict[int, list[Cube]]:
+        """Target -> the cubes of the paths leading to it (disjoint, covering all letters)."""
+        out: dict[int, list[Cube]] = {}
+        stack: list[tuple[int, Cube]] = [(root, ())]
+        while stack:
+            n, cube = stack.pop()
+            if n < 0:
+                out.setdefault(-1 - n, []).append(cube)
+                continue
+            level, lo, hi = self.nodes[n]
+            stack.append((hi, cube + ((level, True),)))
+            stack.append((lo, cube + ((level, False),)))
+        return out
+
+
+@dataclass
+class LetterAutomaton:
+    """A complete DFA whose state s moves by the letter diagram ``delta[s]``.
+
+    Level i of the diagrams tests ``atoms[i]``; the initial state is 0.
+    """
+
+    diagrams: Diagrams
+    atoms: tuple[str, ...]
+    delta: list[int]
+    accepting: list[bool]
+
+    @property
+    def num_states(self) -> int:
+        return len(self.accepting)
+
+    def step(self, state: int, letter) -> int:
+        """The successor of ``state`` on ``letter`` (a set of true atom names)."""
+        n = self.delta[state]
+        nodes = self.diagrams.nodes
+        while n >= 0:
+            level, lo, hi = nodes[n]
+            n = hi if self.atoms[level] in letter else lo
+        return -1 - n
+
+    def num_transitions(self) -> int:
+        """Edges of the DFA: distinct (state, target) pairs."""
+        return sum(len(self.diagrams.targets(d)) for d in self.delta)
