@@ -223,6 +223,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="print the DFA as one JSON object (states, initial, accepting, atoms, "
                         "transitions)")
     g.add_argument("--dot", action="store_true", help="print the DFA as a Graphviz graph")
+    p.add_argument("--stats", action="store_true",
+                   help="states and the decomposition into conjuncts, no transitions "
+                        "(with --json: one JSON object)")
     _verbosity(p)
 
     p = add("simulate", "Play the robot's strategy against a human model.")
@@ -451,6 +454,25 @@ def cmd_dfa(args) -> int:
     from symsg.logic.spec import read_spec
 
     spec = read_spec(args.spec)
+    if args.stats:
+        from symsg.logic.dfa_export import dfa_stats
+
+        if args.dot:
+            raise UsageError("--stats prints no graph: use it without --dot")
+        st = dfa_stats(spec.formula)
+        if args.json:
+            print(json.dumps(st))
+            return 0
+        whole = (f"{st['states']} states, {st['transitions']} transitions"
+                 if st["states"] is not None else "not built (too large)")
+        print(f"{args.spec}: {len(st['conjuncts'])} conjunct(s) over {len(st['atoms'])} atoms; "
+              f"the game uses {'their composition' if st['task'] == 'composed' else 'one minimal DFA'} "
+              f"(product of the conjuncts' DFAs <= {st['product_bound']} states)")
+        for i, c in enumerate(st["conjuncts"], 1):
+            print(f"  conjunct {i}: {c['states']} states, {c['transitions']} transitions, "
+                  f"{c['accepting']} accepting: {c['formula']}")
+        print(f"  minimal DFA of the whole task: {whole}")
+        return 0
     dfa = ltlf_to_dfa(spec.formula)
     if args.dot:
         sys.stdout.write(dfa_to_dot(dfa))

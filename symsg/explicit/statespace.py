@@ -464,9 +464,14 @@ class ProductGraph:
                             choice_start, self.succ[tr], self.prob[tr])
 
 
-def automaton_table(graph: GameGraph, states: np.ndarray | None = None) -> np.ndarray:
-    """``delta[q, s]``: the automaton's successor of q on reading game state s (all states)."""
-    aut = graph.game.automaton
+def automaton_table(graph: GameGraph, states: np.ndarray | None = None,
+                    aut=None) -> np.ndarray:
+    """``delta[q, s]``: the automaton's successor of q on reading game state s (all states).
+
+    ``aut`` defaults to the game's automaton; it must be a plain one (see
+    :class:`AutomatonStep` for composed automata).
+    """
+    aut = graph.game.automaton if aut is None else aut
     n = graph.num_states
     cols = graph.decode(graph.codes)
     dt = np.int16 if aut.num_states < 2**15 else np.int32
@@ -483,17 +488,46 @@ def automaton_table(graph: GameGraph, states: np.ndarray | None = None) -> np.nd
     return delta
 
 
+class AutomatonStep:
+    """The automaton's successor of q on game state s, vectorised: ``step(q, s)``.
+
+    A plain automaton is one table ``delta[q, s]``; a composed one
+    (:meth:`symsg.model.ir.Automaton.compose`) a table per part, the code of
+    the successor joined from the parts' (so the product is never built).
+    """
+
+    def __init__(self, graph: GameGraph):
+        aut = graph.game.automaton
+        self.num_q = aut.num_states
+        if aut.parts:
+            self.tables = [automaton_table(graph, aut=p) for p in aut.parts]
+            self.shifts = aut.part_bits()
+        else:
+            self.tables = [automaton_table(graph)]
+            self.shifts = [(0, max(0, (aut.num_states - 1).bit_length()))]
+
+    def __call__(self, q: np.ndarray, s: np.ndarray) -> np.ndarray:
+        if len(self.tables) == 1 and self.shifts[0][0] == 0:
+            return self.tables[0][q, s].astype(np.int64)
+        out = np.zeros(len(q), dtype=np.int64)
+        for table, (shift, width) in zip(self.tables, self.shifts):
+            qi = (q >> shift) & ((1 << width) - 1)
+            # codes a part does not use are unreachable; clip them for the look-up
+            out |= table[np.minimum(qi, len(table) - 1), s].astype(np.int64) << shift
+        return out
+
+
 def build_product(graph: GameGraph, *, deadline: float | None = None,
                   max_memory: int | None = None) -> ProductGraph:
     """Reachable pairs (s, q) from ``(s0, delta(q0, s0))``, and the product CSR arrays."""
     t0 = time.perf_counter()
     aut = graph.game.automaton
     nq = aut.num_states
-    delta = automaton_table(graph)
+    delta = AutomatonStep(graph)
     n = graph.num_states
     space = n * nq
     seen = np.zeros(space, dtype=bool)
-    init_q = int(delta[aut.initial, 0])
+    init_q = int(delta(np.array([aut.initial], dtype=np.int64), np.array([0]))[0])
     frontier = np.array([init_q], dtype=np.int64)       # code = s * nq + q, s0 = 0
     seen[frontier] = True
     state_trans_start = graph.choice_start[graph.row_start]   # transitions of s are contiguous
@@ -503,7 +537,7 @@ def build_product(graph: GameGraph, *, deadline: float | None = None,
         lengths = state_trans_start[s + 1] - state_trans_start[s]
         tr = concat_ranges(state_trans_start[s], lengths)
         s2 = graph.succ[tr].astype(np.int64)
-        q2 = delta[np.repeat(q, lengths), s2]
+        q2 = delta(np.repeat(q, lengths), s2)
         codes = s2 * nq + q2
         frontier = unique_sorted(codes[~seen[codes]])
         seen[frontier] = True
@@ -538,7 +572,7 @@ def build_product(graph: GameGraph, *, deadline: float | None = None,
     tlen = state_trans_start[pstate + 1] - state_trans_start[pstate]
     tr = concat_ranges(state_trans_start[pstate], tlen)
     s2 = graph.succ[tr].astype(np.int64)
-    q2 = delta[np.repeat(pq, tlen), s2]
+    q2 = delta(np.repeat(pq.astype(np.int64), tlen), s2)
     del tr
     succ_codes = s2 * nq + q2
     del s2, q2

@@ -15,6 +15,7 @@ rejecting sink is among the states when needed).
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -28,6 +29,11 @@ from symsg.logic.progression import Progression, atom_manager, progression_autom
 from symsg.logic.simplify import nnf, simplify
 
 log = logging.getLogger(__name__)
+
+#: a task whose conjuncts' minimal DFAs multiply to more states than this is composed
+#: (one automaton per conjunct) instead of one explicit minimal DFA; below it the
+#: explicit DFA is small and at most as large as the product of the parts
+COMPOSE_ABOVE = 256
 
 Guard = Formula  # propositional: LTrue, LFalse, LAtom, LNot, LAnd, LOr only
 State = int
@@ -118,3 +124,40 @@ def ltlf_to_dfa(formula: Formula) -> DFA:
     log.info("ltlf_to_dfa: %d states, %d transitions, %d atoms (automaton %.3fs, guards %.3fs)",
              dfa.num_states, len(dfa.transitions), len(dfa.atoms), t1 - t0, t2 - t1)
     return dfa
+
+
+@dataclass(frozen=True)
+class TaskAutomata:
+    """A task split into its top-level conjuncts, each with its minimal DFA.
+
+    ``dfa`` is the whole task's minimal DFA when it is used (one conjunct, or
+    the parts' product bound is at most ``COMPOSE_ABOVE``); otherwise None,
+    and the task is the composition of ``parts``.
+    """
+
+    parts: tuple[tuple[Formula, DFA], ...]
+    product_bound: int
+    dfa: DFA | None
+
+    @property
+    def composed(self) -> bool:
+        return self.dfa is None
+
+
+def task_automata(formula: Formula, compose_above: int | None = None) -> TaskAutomata:
+    """The conjuncts of ``formula`` with their minimal DFAs, and the choice between
+    one explicit minimal DFA and their composition (by size: ``compose_above``,
+    default ``COMPOSE_ABOVE``)."""
+    if compose_above is None:
+        compose_above = COMPOSE_ABOVE
+    f = simplify(formula)
+    conjuncts = f.args if isinstance(f, LAnd) else (f,)
+    if len(conjuncts) == 1:
+        dfa = ltlf_to_dfa(formula)
+        return TaskAutomata(((formula, dfa),), dfa.num_states, dfa)
+    parts = tuple((c, ltlf_to_dfa(c)) for c in conjuncts)
+    bound = math.prod(d.num_states for _, d in parts)
+    whole = ltlf_to_dfa(formula) if bound <= compose_above else None
+    log.info("task: %d conjuncts, product of their DFAs <= %d states: %s", len(parts), bound,
+             "one minimal DFA" if whole is not None else "composed")
+    return TaskAutomata(parts, bound, whole)

@@ -4,6 +4,8 @@ The JSON fields are a contract (docs/cli.md): ``states`` (how many),
 ``initial``, ``accepting`` (sorted list), ``atoms`` (list) and
 ``transitions`` (a list of ``{"from": i, "to": j, "guard": "a & !b"}`` with
 guards in ltlf.lark syntax, so they re-parse with ``parse_ltlf``).
+``dfa_stats`` (``symsg dfa --stats``) reports sizes and the decomposition
+into conjuncts without listing transitions.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import TYPE_CHECKING
 
 from symsg.errors import InputError
 from symsg.logic.guards import guard_text
+from symsg.logic.printer import to_text
 
 if TYPE_CHECKING:  # dfa.py re-exports these functions, so import it lazily
     from symsg.logic.dfa import DFA
@@ -34,6 +37,42 @@ def dfa_to_json(dfa: "DFA") -> dict:
         "atoms": list(dfa.atoms),
         "transitions": [{"from": src, "to": dst, "guard": text}
                         for (src, dst, _), text in zip(dfa.transitions, guard_texts(dfa))],
+    }
+
+
+#: the whole task's minimal DFA is counted (not printed) when its conjuncts' product is at most
+_COUNT_WHOLE_UP_TO = 1 << 16
+
+
+def dfa_stats(formula) -> dict:
+    """States and decomposition of a task, with no transition listed (``symsg dfa --stats``).
+
+    ``conjuncts``: each top-level conjunct's minimal DFA (states, transitions,
+    accepting states); ``product_bound``: the product of their states;
+    ``task``: what the game uses, ``"minimal"`` (one DFA) or ``"composed"``;
+    ``states``/``transitions``: the whole task's minimal DFA, counted when
+    the product bound is at most 65,536 (else null).
+    """
+    from symsg.logic.dfa import minimal_automaton, task_automata
+    from symsg.logic.ltlf_ast import atoms
+    from symsg.logic.simplify import nnf, simplify
+
+    tasks = task_automata(formula)
+    whole = None
+    if tasks.dfa is not None:
+        whole = (tasks.dfa.num_states, len(tasks.dfa.transitions))
+    elif tasks.product_bound <= _COUNT_WHOLE_UP_TO:
+        aut = minimal_automaton(simplify(nnf(simplify(formula))), tuple(sorted(atoms(formula))))
+        whole = (aut.num_states, aut.num_transitions())
+    return {
+        "atoms": sorted(atoms(formula)),
+        "conjuncts": [{"formula": to_text(c), "states": d.num_states,
+                       "transitions": len(d.transitions), "accepting": len(d.accepting)}
+                      for c, d in tasks.parts],
+        "product_bound": tasks.product_bound,
+        "task": "composed" if tasks.composed else "minimal",
+        "states": whole[0] if whole else None,
+        "transitions": whole[1] if whole else None,
     }
 
 

@@ -10,7 +10,8 @@ PRISM-language model or a SAS+ planning task:
 * ground :class:`Action` s, each owned by one player, with a guard (an
   :data:`Expr` over ``var == value`` literals) and a distribution over
   :class:`Outcome` s; an outcome is a list of (conditional) assignments;
-* the task's DFA with guards over the same literals (:class:`Automaton`);
+* the task's DFA with guards over the same literals (:class:`Automaton`), or
+  the product of one DFA per conjunct of the task (a composed automaton);
 * labels: the named propositions and ground atoms a user can refer to.
 
 Semantics (both engines implement exactly this; see docs/semantics.md):
@@ -196,18 +197,54 @@ class Action:
     args: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True)
 class Automaton:
     """A complete deterministic automaton over state predicates.
 
     For each source state, the guards of its transitions are pairwise disjoint
     and cover every state of the game (complete and deterministic).
+
+    A *composed* automaton (:meth:`compose`) is the synchronous product of
+    its ``parts``, each reading the same game state; it accepts when every
+    part accepts (a task that is a conjunction, one part per conjunct). Its
+    state's binary code is the concatenation of the parts' codes (part 0 most
+    significant, part i in :meth:`part_bits` bits), so an engine may give each
+    part its own block of bits and never build the product. Codes a part
+    does not use are unreachable rejecting self-loops, so ``num_states`` is a
+    power of two. ``accepting`` and ``transitions`` of a composed automaton
+    are computed on first use (the product of the parts'; an engine that can
+    should read the parts instead).
     """
 
-    num_states: int
-    initial: int
-    accepting: frozenset[int]
-    transitions: tuple[tuple[int, int, Expr], ...]
+    __slots__ = ("num_states", "initial", "_accepting", "_transitions", "parts")
+
+    def __init__(self, num_states: int, initial: int, accepting: frozenset[int] = frozenset(),
+                 transitions: tuple[tuple[int, int, Expr], ...] = (),
+                 parts: tuple["Automaton", ...] = ()):
+        object.__setattr__(self, "num_states", num_states)
+        object.__setattr__(self, "initial", initial)
+        object.__setattr__(self, "_accepting", None if parts else frozenset(accepting))
+        object.__setattr__(self, "_transitions", None if parts else tuple(transitions))
+        object.__setattr__(self, "parts", tuple(parts))
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Automaton is immutable")
+
+    def _key(self):
+        if self.parts:
+            return ("parts", self.parts)
+        return (self.num_states, self.initial, self._accepting, self._transitions)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Automaton) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __repr__(self) -> str:
+        if self.parts:
+            return f"Automaton(parts={self.parts!r})"
+        return (f"Automaton({self.num_states}, {self.initial}, {set(self._accepting)!r}, "
+                f"{len(self._transitions)} transitions)")
 
     @staticmethod
     def eventually(target: Expr) -> "Automaton":
@@ -215,8 +252,78 @@ class Automaton:
         return Automaton(2, 0, frozenset({1}),
                          ((0, 1, target), (0, 0, neg(target)), (1, 1, TRUE)))
 
+    @staticmethod
+    def compose(parts) -> "Automaton":
+        """The product of ``parts`` (plain automata) as one composed automaton."""
+        parts = tuple(parts)
+        if not parts or any(p.parts for p in parts):
+            raise ValueError("compose takes one or more plain automata")
+        width = sum(Automaton.part_width(p) for p in parts)
+        code = 0
+        for p in parts:
+            code = (code << Automaton.part_width(p)) | p.initial
+        return Automaton(1 << width, code, parts=parts)
+
+    @staticmethod
+    def part_width(part: "Automaton") -> int:
+        """The bits of one part's state code."""
+        return max(0, (part.num_states - 1).bit_length())
+
+    def part_bits(self) -> list[tuple[int, int]]:
+        """Per part, (shift, width): part i's state is ``(q >> shift) & (2**width - 1)``."""
+        out, shift = [], 0
+        for p in reversed(self.parts):
+            w = Automaton.part_width(p)
+            out.append((shift, w))
+            shift += w
+        return out[::-1]
+
+    def split(self, q: int) -> list[int]:
+        """The parts' states of composed state ``q`` (a code a part does not use stays)."""
+        return [(q >> shift) & ((1 << w) - 1) for shift, w in self.part_bits()]
+
+    def join(self, states) -> int:
+        """The composed state of the parts' states (inverse of :meth:`split`)."""
+        return sum(q << shift for q, (shift, _) in zip(states, self.part_bits()))
+
+    @property
+    def accepting(self) -> frozenset[int]:
+        if self._accepting is None:
+            import itertools
+            choices = [sorted(p.accepting) for p in self.parts]
+            acc = frozenset(self.join(c) for c in itertools.product(*choices))
+            object.__setattr__(self, "_accepting", acc)
+        return self._accepting
+
+    @property
+    def transitions(self) -> tuple[tuple[int, int, Expr], ...]:
+        if self._transitions is None:
+            import itertools
+            outs = []
+            for p in self.parts:
+                by_src: dict[int, list] = {q: [] for q in range(1 << Automaton.part_width(p))}
+                for src, dst, g in p.transitions:
+                    by_src[src].append((dst, g))
+                for q in range(p.num_states, len(by_src)):
+                    by_src[q] = [(q, TRUE)]          # unused code: self-loop
+                outs.append(by_src)
+            rows = []
+            for combo in itertools.product(*(sorted(o) for o in outs)):
+                src = self.join(combo)
+                for edges in itertools.product(*(o[q] for o, q in zip(outs, combo))):
+                    guard = conj(*(g for _, g in edges))
+                    if guard != FALSE:
+                        rows.append((src, self.join([d for d, _ in edges]), guard))
+            object.__setattr__(self, "_transitions", tuple(rows))
+        return self._transitions
+
     def step(self, q: int, state) -> int:
-        for src, dst, guard in self.transitions:
+        if self.parts:
+            out = []
+            for p, qi in zip(self.parts, self.split(q)):
+                out.append(p.step(qi, state) if qi < p.num_states else qi)
+            return self.join(out)
+        for src, dst, guard in self._transitions:
             if src == q and evaluate(guard, state):
                 return dst
         raise ValueError(f"automaton has no transition from {q} (incomplete)")
@@ -278,5 +385,6 @@ class Game:
                     check(asg.cond)
                     if not 0 <= asg.var < n or not 0 <= asg.value < self.variables[asg.var].size:
                         raise ValueError(f"action {a.name}: bad assignment {asg}")
-        for src, dst, g in self.automaton.transitions:
-            check(g)
+        for aut in self.automaton.parts or (self.automaton,):
+            for src, dst, g in aut.transitions:
+                check(g)

@@ -2,7 +2,9 @@
 
 With a spec, the automaton is the minimal DFA of the spec's formula
 (:func:`symsg.logic.dfa.ltlf_to_dfa`, over the spec's atoms and named
-propositions). Each DFA atom is translated into an IR expression over the
+propositions), or, when the formula is a conjunction whose conjuncts'
+DFAs multiply to many states, their composition: one minimal DFA per
+conjunct (:func:`symsg.logic.dfa.task_automata`, :meth:`Automaton.compose`). Each DFA atom is translated into an IR expression over the
 state variables: a named proposition through its definition, a ground atom
 ``(pred a b)`` or a nullary predicate ``pred`` through the encoding (static
 atoms are constants), and ``goal`` (unless the spec defines it) as the
@@ -131,10 +133,12 @@ def build_task(resolver: AtomResolver, spec) -> Task:
             raise InputError("the problem has no :goal and no LTLf task was given").with_help(
                 "add (:goal ...) to the problem or pass an LTLf spec file")
         return Task(Automaton.eventually(goal), (("goal", goal),), resolver.warnings, ())
-    from symsg.logic.dfa import ltlf_to_dfa
+    from symsg.logic.dfa import task_automata
 
-    dfa = ltlf_to_dfa(spec.formula)
-    exprs = {a: resolver.atom(a) for a in dfa.atoms}
+    tasks = task_automata(spec.formula)
+    dfas = [tasks.dfa] if tasks.dfa is not None else [d for _, d in tasks.parts]
+    dfa_atoms = sorted({a for d in dfas for a in d.atoms})
+    exprs = {a: resolver.atom(a) for a in dfa_atoms}
     for name, _ in spec.definitions:
         labels.append((name, exprs[name] if name in exprs else resolver.atom(name)))
     for a in sorted(L.atoms(spec.formula)):
@@ -153,10 +157,15 @@ def build_task(resolver: AtomResolver, spec) -> Task:
             return conj(*parts) if isinstance(g, L.LAnd) else disj(*parts)
         return resolver.prop(g)
 
-    transitions = []
-    for src, dst, g in dfa.transitions:
-        e = guard(g)
-        if e != FALSE:
-            transitions.append((src, dst, e))
-    auto = Automaton(dfa.num_states, dfa.initial, frozenset(dfa.accepting), tuple(transitions))
-    return Task(auto, tuple(labels), resolver.warnings, tuple(dfa.atoms))
+    def automaton(dfa) -> Automaton:
+        transitions = []
+        for src, dst, g in dfa.transitions:
+            e = guard(g)
+            if e != FALSE:
+                transitions.append((src, dst, e))
+        return Automaton(dfa.num_states, dfa.initial, frozenset(dfa.accepting),
+                         tuple(transitions))
+
+    auto = automaton(dfas[0]) if tasks.dfa is not None else \
+        Automaton.compose([automaton(d) for d in dfas])
+    return Task(auto, tuple(labels), resolver.warnings, tuple(dfa_atoms))

@@ -15,6 +15,7 @@ from symsg.errors import TimeLimit
 from symsg.model import ir
 from symsg.progress import report
 
+from .composed import ComposedStep
 from .encoding import Encoding
 from .transitions import Group, ProductStep, build_groups
 
@@ -29,7 +30,10 @@ class Context:
         self.deadline = deadline
         self.enc = Encoding(manager, game, order)
         self.groups: list[Group] = build_groups(self.enc, game, merge=merge)
-        self.step = ProductStep(self.enc, game.automaton)
+        if game.automaton.parts:
+            self.step = ComposedStep(self.enc, game.automaton)
+        else:
+            self.step = ProductStep(self.enc, game.automaton)
         enc = self.enc
         self._turn = [enc.eq(game.turn_var, 0), enc.eq(game.turn_var, 1)]
         # a group's guard split by the player to move (None where empty)
@@ -39,9 +43,12 @@ class Context:
                 gp = g.guard & self._turn[p]
                 if gp != enc.zero:
                     self.guards[(g.index, p)] = gp
-        self.accepting = enc.zero
-        for q in game.automaton.accepting:
-            self.accepting = self.accepting | enc.q_eq(q)
+        if game.automaton.parts:
+            self.accepting = self.step.accepting()
+        else:
+            self.accepting = enc.zero
+            for q in game.automaton.accepting:
+                self.accepting = self.accepting | enc.q_eq(q)
         self.reach = None            # set by reach.reachable
         self.game_reach = None
         self.initial_q = self.step.initial(game.initial)

@@ -103,6 +103,23 @@ def variable_order(game: ir.Game, order: str) -> list[list[tuple[int, int]]]:
     return blocks
 
 
+def _part_positions(game: ir.Game, blocks: list[list[tuple[int, int]]], order: str) -> list[int]:
+    """Per part of the composed automaton, the index of the block its bits go above, or -1
+    (on top: the ``ir`` order, a part that reads no variable, or one that reads a lead one)."""
+    first_block = {}
+    for b, block in enumerate(blocks):
+        for var, _ in block:
+            first_block.setdefault(var, b)
+    out = []
+    for part in game.automaton.parts:
+        read = set()
+        for _, _, g in part.transitions:
+            read |= ir.variables_of(g)
+        where = [first_block[v] for v in read if v in first_block]
+        out.append(min(where) if where and order != "ir" else -1)
+    return out
+
+
 class Encoding:
     """DD variables of one game: state bits (with primed copies), automaton bits, cubes, decoding."""
 
@@ -112,14 +129,29 @@ class Encoding:
         self.order_name = order
         self.nbits = [bits_for(v.size) for v in game.variables]
         blocks = variable_order(game, order)
-        self.qbits_n = bits_for(game.automaton.num_states)
+        aut = game.automaton
+        self.qbits_n = bits_for(aut.num_states)
+        widths = [ir.Automaton.part_width(p) for p in aut.parts]
+        # a plain automaton's bits go on top; a composed one's parts each above the
+        # first block of a variable the part reads (its object's), where the order allows
+        at_block = _part_positions(game, blocks, order) if aut.parts else []
+        part_levels: list[list[int]] = [[] for _ in widths]
         level = 0
-        self.qbits: tuple[int, ...] = tuple(range(self.qbits_n))   # automaton bits on top
-        level = self.qbits_n
+        for i, w in enumerate(widths):
+            if at_block[i] < 0:
+                part_levels[i] = list(range(level, level + w))
+                level += w
+        if not aut.parts:
+            level = self.qbits_n
         cur: dict[tuple[int, int], int] = {}
         nxt: dict[tuple[int, int], int] = {}
         self.blocks: list[list[int]] = []
-        for block in blocks:
+        for b, block in enumerate(blocks):
+            for i, w in enumerate(widths):
+                if at_block[i] == b and w:
+                    part_levels[i] = list(range(level, level + w))
+                    self.blocks.append(part_levels[i])
+                    level += w
             idxs = []
             for pair in block:
                 cur[pair] = level
@@ -127,6 +159,11 @@ class Encoding:
                 idxs += [level, level + 1]
                 level += 2
             self.blocks.append(idxs)
+        #: per part of a composed automaton, its bits in code order (most significant first)
+        self.part_qbits: list[tuple[int, ...]] = [tuple(x) for x in part_levels]
+        #: the automaton state's bits in code order (``q``'s binary code, MSB first)
+        self.qbits: tuple[int, ...] = (tuple(i for x in part_levels for i in x) if aut.parts
+                                       else tuple(range(self.qbits_n)))
         self.num_vars = level
         self.bits: list[VarBits] = [
             VarBits(tuple(cur[(i, k)] for k in range(n)), tuple(nxt[(i, k)] for k in range(n)))
@@ -209,12 +246,15 @@ class Encoding:
                 for val in range(v.size):
                     g = g | self.eq(i, val)
                 f = f & g
-        n = self.game.automaton.num_states
-        if self.qbits_n and n != 1 << self.qbits_n:
-            g = self.zero
-            for q in range(n):
-                g = g | self.q_eq(q)
-            f = f & g
+        aut = self.game.automaton
+        blocks = zip(aut.parts, self.part_qbits) if aut.parts else [(aut, self.qbits)]
+        for part, bits in blocks:
+            n = part.num_states
+            if bits and n != 1 << len(bits):
+                g = self.zero
+                for q in range(n):
+                    g = g | self.cube_bits(bits, q, len(bits))
+                f = f & g
         return f
 
     # ------------------------------------------------------------ states

@@ -1,0 +1,98 @@
+"""The product step of a composed task automaton: one part at a time, never the product.
+
+A composed automaton (:meth:`symsg.model.ir.Automaton.compose`) has one block
+of automaton bits per part (:class:`~symsg.symbolic.encoding.Encoding`'s
+``part_qbits``). Every part reads the same successor state and changes only
+its own bits, so the product's substitution ``q := delta(q, s)`` is the
+composition of the parts' substitutions, in any order: ``back`` and
+``forward`` apply :class:`PartStep` for each part in turn. The cost is the
+sum of the parts' transitions, not their product (ten ``F`` goals: 30
+cofactor-and-sum terms instead of 59,049).
+"""
+
+from __future__ import annotations
+
+from symsg.model import ir
+
+from .encoding import Encoding
+
+
+class PartStep:
+    """One part's step on its own bits: ``by_src[q] = [(q', guard ADD)]``."""
+
+    def __init__(self, enc: Encoding, part: ir.Automaton, bits: tuple[int, ...]):
+        self.enc = enc
+        self.part = part
+        self.bits = bits
+        self.by_src: dict[int, list[tuple[int, object]]] = {}
+        for src, dst, guard in part.transitions:
+            self.by_src.setdefault(src, []).append((dst, enc.expr(guard)))
+        w = len(bits)
+        self._eq = [enc.cube_bits(bits, q, w) for q in range(part.num_states)]
+        self._assign = [enc.assignment_bits(bits, q, w) for q in range(part.num_states)]
+
+    def back(self, v):
+        """``v`` with this part's state replaced by its successor on the current state."""
+        enc = self.enc
+        if not self.bits:
+            return v                        # one state: it loops on every letter
+        cof = {}
+        out = enc.zero
+        for src, trans in self.by_src.items():
+            part = enc.zero
+            for dst, g in trans:
+                c = cof.get(dst)
+                if c is None:
+                    c = cof[dst] = v.restrict(self._assign[dst])
+                part = part + g * c
+            out = out + self._eq[src] * part
+        return out
+
+    def forward(self, x):
+        """The set ``x`` with this part's state moved to its successor on the state read."""
+        enc = self.enc
+        if not self.bits:
+            return x
+        out = enc.zero
+        for src, trans in self.by_src.items():
+            xs = x.restrict(self._assign[src])
+            if xs == enc.zero:
+                continue
+            for dst, g in trans:
+                out = out | (xs & g & self._eq[dst])
+        return out
+
+
+class ComposedStep:
+    """The interface of :class:`~symsg.symbolic.transitions.ProductStep`, part by part."""
+
+    def __init__(self, enc: Encoding, aut: ir.Automaton):
+        self.enc = enc
+        self.aut = aut
+        self.parts = [PartStep(enc, p, bits) for p, bits in zip(aut.parts, enc.part_qbits)]
+
+    def back(self, v):
+        """``U(s, q) = v(s, delta(q, s))``: the value of entering ``s`` with automaton state q."""
+        for p in self.parts:
+            v = p.back(v)
+        return v
+
+    def forward(self, x):
+        """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``."""
+        for p in self.parts:
+            x = p.forward(x)
+        return x
+
+    def initial(self, state) -> int:
+        return self.aut.step(self.aut.initial, state)
+
+    def accepting(self):
+        """0/1 ADD of the accepting automaton states: every part accepts."""
+        enc = self.enc
+        f = enc.one
+        for p in self.parts:
+            g = enc.zero
+            for q in p.part.accepting:
+                g = g | p._eq[q]
+            f = f & g
+        return f

@@ -1,0 +1,158 @@
+"""Composed task automata: one minimal DFA per conjunct, never the product.
+
+The composition must accept exactly what the whole task's minimal DFA accepts
+(checked against the independent LTLf semantics of test_dfa_properties), and
+a game whose automaton is composed must have the same values, counts and
+product as the same game with the explicit product automaton, in both
+engines (checked against test_symbolic's brute force).
+"""
+
+from __future__ import annotations
+
+import itertools
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from symsg.explicit import solve as explicit_solve
+from symsg.logic.dfa import ltlf_to_dfa, task_automata
+from symsg.logic.ltlf_ast import LAnd
+from symsg.logic.printer import to_text
+from symsg.model import ir
+from symsg.symbolic import ORDERS, model_stats, solve
+
+try:
+    from test_dfa_properties import formulas, holds, traces
+    from test_symbolic import brute, close, games, values
+except ImportError:  # tests/ imported as a package
+    from tests.test_dfa_properties import formulas, holds, traces
+    from tests.test_symbolic import brute, close, games, values
+
+SETTINGS = dict(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+ATOMS = ("a", "b", "c")
+
+
+def _letters(atoms):
+    return [frozenset(a for a, bit in zip(atoms, bits) if bit)
+            for bits in itertools.product((0, 1), repeat=len(atoms))]
+
+
+SHORT = [list(t) for n in (1, 2, 3) for t in itertools.product(_letters(ATOMS), repeat=n)]
+
+
+@settings(**SETTINGS)
+@given(st.lists(formulas(3, ATOMS), min_size=2, max_size=3),
+       st.lists(traces(ATOMS, 7), min_size=1, max_size=10))
+def test_composition_accepts_what_the_minimal_dfa_accepts(conjuncts, ts):
+    f = LAnd(tuple(conjuncts))
+    tasks = task_automata(f, compose_above=0)           # always compose
+    whole = ltlf_to_dfa(f)
+    for t in SHORT + ts:                                # every trace up to length 3
+        composed = all(d.accepts(t) for _, d in tasks.parts)
+        assert composed == whole.accepts(t) == holds(f, t), (to_text(f), t)
+
+
+def test_composition_is_chosen_by_size():
+    ten = LAnd(tuple(ltlf_atom_goal(i) for i in range(10)))
+    tasks = task_automata(ten)
+    assert tasks.composed and len(tasks.parts) == 10 and tasks.product_bound == 2 ** 10
+    two = task_automata(LAnd(tuple(ltlf_atom_goal(i) for i in range(2))))
+    assert not two.composed and two.dfa.num_states == 4
+
+
+def ltlf_atom_goal(i):
+    from symsg.logic.ltlf_parser import parse_ltlf
+    return parse_ltlf(f"F g{i}")
+
+
+# ---------------------------------------------------------------- games
+
+
+@st.composite
+def composed_games(draw):
+    """A random game whose task is its automaton composed with F (v == c) and a 3-state part."""
+    game = draw(games())
+    var = draw(st.integers(1, len(game.variables) - 1))
+    lit = ir.Eq(var, draw(st.integers(0, game.variables[var].size - 1)))
+    other = ir.Eq(draw(st.integers(1, len(game.variables) - 1)), 0)
+    # "lit, then later other": 0 -> 1 on lit, 1 -> 2 on other, 2 accepting sink
+    seq = ir.Automaton(3, 0, frozenset({2}), (
+        (0, 1, lit), (0, 0, ir.neg(lit)), (1, 2, other), (1, 1, ir.neg(other)),
+        (2, 2, ir.TRUE)))
+    parts = [game.automaton, ir.Automaton.eventually(lit), seq]
+    parts = draw(st.permutations(parts))[:draw(st.integers(2, 3))]
+    composed = ir.Automaton.compose(parts)
+    product = ir.Automaton(composed.num_states, composed.initial, composed.accepting,
+                           composed.transitions)
+    return (ir.Game(game.variables, game.initial, game.turn_var, game.actions, composed),
+            ir.Game(game.variables, game.initial, game.turn_var, game.actions, product))
+
+
+@settings(**SETTINGS)
+@given(composed_games(), st.sampled_from(["pmax", "pmin", "rmin"]), st.sampled_from(ORDERS))
+def test_composed_task_solves_as_the_product_automaton(pair, objective, order):
+    composed, product = pair
+    counts, prod, p0 = brute(product)
+    assert brute(composed)[0] == counts                 # step() of the parts = the product's
+    expected = values(product, prod, objective)[p0]
+    stats = model_stats(composed, order=order)
+    assert {k: stats[k] for k in counts} == counts
+    res = solve(composed, objective, epsilon=1e-9, order=order)
+    assert close(res.value, expected, 1e-6), (res.value, expected)
+    assert close(res.stats["strategy_value"], expected, 1e-6)
+    ref = explicit_solve(composed, objective, epsilon=1e-9)
+    assert close(ref.value, expected, 1e-6), (ref.value, expected)
+    assert ref.stats.get("product_states", counts["product_states"]) == counts["product_states"]
+
+
+def test_pddl_task_composed_or_not_has_the_same_value(monkeypatch):
+    # the paper's arch task is a conjunction F(...) & G(...): force its composition
+    import symsg
+    import symsg.logic.dfa as dfa_module
+    from symsg.api import examples_dir
+
+    folder = examples_dir() / "arch"
+    results = {}
+    for above in (dfa_module.COMPOSE_ABOVE, 0):
+        monkeypatch.setattr(dfa_module, "COMPOSE_ABOVE", above)
+        game = symsg.load(folder / "problem.pddl", folder / "spec.ltlf").build("symbolic").ir
+        assert bool(game.automaton.parts) == (above == 0)
+        results[above] = (solve(game, "pmax", epsilon=1e-9).value,
+                          explicit_solve(game, "pmax", epsilon=1e-9).value)
+    (a, b), (c, d) = results.values()
+    assert close(a, b, 1e-6) and close(c, d, 1e-6) and close(a, c, 1e-6)
+
+
+# ---------------------------------------------------------------- symsg dfa --stats
+
+def _run(*args):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, "-m", "symsg", *args], capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_dfa_stats_reports_the_decomposition_without_transitions(tmp_path):
+    # 20 eventualities: a 2^20-state minimal DFA as one automaton, 20 two-state parts
+    spec = tmp_path / "goals.ltlf"
+    spec.write_text(" & ".join(f"F (at o{i} g{i})" for i in range(20)) + "\n")
+    r = _run("dfa", str(spec), "--stats", "--json")
+    assert r.returncode == 0, r.stderr
+    import json
+    st = json.loads(r.stdout)
+    assert st["task"] == "composed" and st["product_bound"] == 2 ** 20
+    assert [c["states"] for c in st["conjuncts"]] == [2] * 20
+    assert st["states"] is None and st["transitions"] is None      # nothing listed
+    small = tmp_path / "small.ltlf"
+    small.write_text("F a & F b & G !c\n")
+    st = json.loads(_run("dfa", str(small), "--stats", "--json").stdout)
+    full = json.loads(_run("dfa", str(small), "--json").stdout)
+    assert st["task"] == "minimal" and st["states"] == full["states"]
+    assert st["transitions"] == len(full["transitions"])
+
+
+def test_dfa_stats_with_dot_is_a_usage_error(tmp_path):
+    spec = tmp_path / "t.ltlf"
+    spec.write_text("F a\n")
+    r = _run("dfa", str(spec), "--stats", "--dot")
+    assert r.returncode == 2 and "--stats" in r.stderr and "Traceback" not in r.stderr
