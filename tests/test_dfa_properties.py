@@ -191,7 +191,7 @@ def test_simplify_is_idempotent_and_round_trips(f):
 def test_dfa_guards_reparse(f):
     dfa = ltlf_to_dfa(f)
     for (_, _, g), text in zip(dfa.transitions, guard_texts(dfa)):
-        assert parse_ltlf(to_text(g)) == g
+        assert parse_ltlf(to_text(g)) == g and simplify(g) == g    # canonical
         assert text == to_text(g)          # the exporters' printed guard is the printer's
 
 

@@ -145,3 +145,93 @@ class LetterAutomaton:
     def num_transitions(self) -> int:
         """Edges of the DFA: distinct (state, target) pairs."""
         return sum(len(self.diagrams.targets(d)) for d in self.delta)
+
+
+FALSE = leaf(0)
+TRUE = leaf(1)
+
+
+class BoolDiagrams(Diagrams):
+    """Diagrams over the atoms with leaves false (``leaf(0)``) and true (``leaf(1)``): the
+    guards' Boolean functions, for printing them as small sums of products (:meth:`isop`)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._and: dict[tuple[int, int], int] = {}
+        self._not: dict[int, int] = {}
+
+    def guard(self, d: Diagrams, root: int, t: int, memo: dict[int, int]) -> int:
+        """The letters on which diagram ``root`` of table ``d`` leads to state ``t``."""
+        if root < 0:
+            return TRUE if -1 - root == t else FALSE
+        r = memo.get(root)
+        if r is None:
+            level, lo, hi = d.nodes[root]
+            a = self.guard(d, lo, t, memo)
+            r = memo[root] = self.mk(level, a, self.guard(d, hi, t, memo))
+        return r
+
+    def neg(self, u: int) -> int:
+        if u < 0:
+            return TRUE if u == FALSE else FALSE
+        r = self._not.get(u)
+        if r is None:
+            level, lo, hi = self.nodes[u]
+            a = self.neg(lo)
+            r = self._not[u] = self.mk(level, a, self.neg(hi))
+        return r
+
+    def _cof(self, u: int, level: int) -> tuple[int, int]:
+        if u >= 0 and self.nodes[u][0] == level:
+            return self.nodes[u][1], self.nodes[u][2]
+        return u, u
+
+    def _top(self, u: int) -> int:
+        return self.nodes[u][0] if u >= 0 else 1 << 30
+
+    def conj(self, u: int, v: int) -> int:
+        if u == FALSE or v == FALSE:
+            return FALSE
+        if u == TRUE or u == v:
+            return v
+        if v == TRUE:
+            return u
+        key = (u, v) if u < v else (v, u)
+        r = self._and.get(key)
+        if r is None:
+            level = min(self._top(u), self._top(v))
+            u0, u1 = self._cof(u, level)
+            v0, v1 = self._cof(v, level)
+            a = self.conj(u0, v0)
+            r = self._and[key] = self.mk(level, a, self.conj(u1, v1))
+        return r
+
+    def disj(self, u: int, v: int) -> int:
+        return self.neg(self.conj(self.neg(u), self.neg(v)))
+
+    def isop(self, lower: int, upper: int, memo: dict) -> tuple[list[Cube], int]:
+        """An irredundant cover C with lower <= C <= upper, as cubes, and C's diagram.
+
+        Minato-Morreale ("Fast generation of prime-irredundant covers from binary
+        decision diagrams", IEICE 1993).
+        """
+        key = (lower, upper)
+        r = memo.get(key)
+        if r is not None:
+            return r
+        if lower == FALSE:
+            r = ([], FALSE)
+        elif upper == TRUE:
+            r = ([()], TRUE)
+        else:
+            x = min(self._top(lower), self._top(upper))
+            l0, l1 = self._cof(lower, x)
+            u0, u1 = self._cof(upper, x)
+            c0, r0 = self.isop(self.conj(l0, self.neg(u1)), u0, memo)
+            c1, r1 = self.isop(self.conj(l1, self.neg(u0)), u1, memo)
+            rest = self.disj(self.conj(l0, self.neg(r0)), self.conj(l1, self.neg(r1)))
+            cs, rs = self.isop(rest, self.conj(u0, u1), memo)
+            cubes = ([((x, False),) + c for c in c0] + [((x, True),) + c for c in c1] + cs)
+            r = (cubes, self.mk(x, self.disj(r0, rs), self.disj(r1, rs)))
+        memo[key] = r
+        return r
