@@ -58,7 +58,7 @@ def counter(n: int) -> str:
 
 def instances(quick: bool):
     sizes = {"conj": (4, 8, 12), "uright": (5, 10, 13, 20), "seq": (5, 10, 20),
-             "gfand": (5, 11, 20), "counter": (3, 5, 7), "response": (3, 5, 7)}
+             "gfand": (5, 11, 20), "counter": (3, 5, 7), "response": (3, 5, 6)}
     if quick:
         sizes = {k: v[:2] for k, v in sizes.items()}
     build = {"conj": conj, "uright": uright, "seq": seq, "gfand": gfand, "counter": counter,

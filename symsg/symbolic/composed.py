@@ -30,6 +30,23 @@ class PartStep:
         w = len(bits)
         self._eq = [enc.cube_bits(bits, q, w) for q in range(part.num_states)]
         self._assign = [enc.assignment_bits(bits, q, w) for q in range(part.num_states)]
+        #: the game variables the part's guards read
+        self.reads = frozenset().union(*(ir.variables_of(g) for _, _, g in part.transitions))
+        self.idempotent = self._idempotent()
+
+    def _idempotent(self) -> bool:
+        """Whether reading a state twice moves the part as reading it once (``F a``, ``G a``:
+        yes; ``X a``: no). A set that has read its states then needs no step where the
+        variables the part reads did not change."""
+        zero = self.enc.zero
+        for src, trans in self.by_src.items():
+            for dst, g in trans:
+                if dst == src:
+                    continue
+                for dst2, g2 in self.by_src.get(dst, ()):
+                    if dst2 != dst and (g & g2) != zero:
+                        return False
+        return True
 
     def back(self, v):
         """``v`` with this part's state replaced by its successor on the current state."""
@@ -77,9 +94,16 @@ class ComposedStep:
             v = p.back(v)
         return v
 
-    def forward(self, x):
-        """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``."""
+    def forward(self, x, changed=None):
+        """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``.
+
+        ``changed``: when ``x`` is the image of states that had read their own
+        label under an effect writing only these variables, the idempotent
+        parts that read none of them stay put and are skipped.
+        """
         for p in self.parts:
+            if changed is not None and p.idempotent and not (p.reads & changed):
+                continue
             x = p.forward(x)
         return x
 

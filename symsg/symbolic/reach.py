@@ -56,6 +56,10 @@ def reachable(ctx: Context):
     enc = ctx.enc
     reach = ctx.initial
     order = _schedule(ctx)
+    # a composed automaton steps only the parts whose variables a group writes
+    composed = bool(ctx.game.automaton.parts)
+    written = {g.index: frozenset(v for _, eff in g.outcomes for v in eff.vars)
+               for g in order if not g.deadlock} if composed else {}
     it = 0
     while True:
         it += 1
@@ -65,7 +69,9 @@ def reachable(ctx: Context):
             x = reach & g.guard
             if x == enc.zero:
                 continue
-            reach = reach | ctx.step.forward(g.image(x))
+            img = g.image(x)
+            reach = reach | (ctx.step.forward(img, written.get(g.index)) if composed
+                             else ctx.step.forward(img))
         if reach == before:
             break
     _set_reach(ctx, reach)
