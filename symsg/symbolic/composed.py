@@ -33,6 +33,7 @@ class PartStep:
         #: the game variables the part's guards read
         self.reads = frozenset().union(*(ir.variables_of(g) for _, _, g in part.transitions))
         self.idempotent = self._idempotent()
+        self._into = None
 
     def _idempotent(self) -> bool:
         """Whether reading a state twice moves the part as reading it once (``F a``, ``G a``:
@@ -49,21 +50,31 @@ class PartStep:
         return True
 
     def back(self, v):
-        """``v`` with this part's state replaced by its successor on the current state."""
+        """``v`` with this part's state replaced by its successor on the current state.
+
+        ``U = sum over q' of [delta(q, s) = q'] * v|q'``, the conditions built
+        once (``into``).
+        """
         enc = self.enc
         if not self.bits:
             return v                        # one state: it loops on every letter
-        cof = {}
+        into = self.into
         out = enc.zero
-        for src, trans in self.by_src.items():
-            part = enc.zero
-            for dst, g in trans:
-                c = cof.get(dst)
-                if c is None:
-                    c = cof[dst] = v.restrict(self._assign[dst])
-                part = part + g * c
-            out = out + self._eq[src] * part
+        for dst, cond in into:
+            out = out + cond * v.restrict(self._assign[dst])
         return out
+
+    @property
+    def into(self) -> list[tuple[int, object]]:
+        """(q', 0/1 ADD of [delta(q, s) = q']) for every target q' (cached)."""
+        if self._into is None:
+            conds: dict[int, object] = {}
+            for src, trans in self.by_src.items():
+                for dst, g in trans:
+                    c = self._eq[src] & g
+                    conds[dst] = conds[dst] | c if dst in conds else c
+            self._into = sorted(conds.items())
+        return self._into
 
     def forward(self, x):
         """The set ``x`` with this part's state moved to its successor on the state read."""

@@ -6,7 +6,10 @@ unused codes are excluded by the validity set. Every state bit has a primed
 copy directly below it (x0, x0', x1, x1', ...): the primed copies are used only
 by relational (conditional) effects. The automaton state gets its own bits
 (no primed copy: the product step is applied by cofactoring, see
-``transitions.py``).
+``transitions.py``), on top of the order; a composed automaton
+(:meth:`~symsg.model.ir.Automaton.compose`) gets one block per part instead,
+above the first block of a variable the part reads (a goal's object), or on
+top in the ``ir`` order (``composed.py`` steps the parts).
 
 The variable order is a first-class choice (it decides the value ADD's size,
 and PRISM-games' MTBDD engine is several times faster or slower by its order):
@@ -299,6 +302,11 @@ class Encoding:
         for i, b in enumerate(self.bits):
             for k, idx in enumerate(b.cur):
                 names[idx] = f"{self.game.variables[i].name}[{k}]"
-        for k, idx in enumerate(self.qbits):
-            names[idx] = f"<dfa>[{k}]"
+        if self.game.automaton.parts:          # part i of a composed task: <dfa i>[bit]
+            for i, bits in enumerate(self.part_qbits):
+                for k, idx in enumerate(bits):
+                    names[idx] = f"<dfa {i}>[{k}]"
+        else:
+            for k, idx in enumerate(self.qbits):
+                names[idx] = f"<dfa>[{k}]"
         return [names[i] for i in sorted(names)]
