@@ -22,14 +22,21 @@ from __future__ import annotations
 
 import argparse
 import csv
+import importlib.util
 import json
 import multiprocessing as mp
+import os
 import pathlib
-import sys
+import signal
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from ltlf2dfa import conj, response, seq, theirs  # noqa: E402  (sibling benchmark)
+# the sibling benchmark, loaded under another name (as "ltlf2dfa" it would be the
+# LTLf2DFA package that its ``theirs`` imports)
+_spec = importlib.util.spec_from_file_location(
+    "bench_ltlf2dfa", pathlib.Path(__file__).parent / "ltlf2dfa.py")
+_sibling = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_sibling)
+conj, response, seq, theirs = _sibling.conj, _sibling.response, _sibling.seq, _sibling.theirs
 
 RESULTS = pathlib.Path(__file__).parent / "results"
 
@@ -82,13 +89,26 @@ def _measure(text: str, out) -> None:
              "states": dfa.num_states, "transitions": len(dfa.transitions)})
 
 
-def measure(text: str, timeout: float) -> dict:
+def _measure_theirs(text: str, out) -> None:
+    import sys
+    os.setsid()                  # own process group: a timeout also ends MONA (see measure)
+    here = str(pathlib.Path(__file__).parent.resolve())
+    # the script's folder is on sys.path, where ltlf2dfa.py hides the LTLf2DFA package
+    sys.path[:] = [p for p in sys.path if str(pathlib.Path(p or ".").resolve()) != here]
+    t, states = theirs(text)
+    out.put({"ltlf2dfa_s": None if t is None else round(t, 4), "ltlf2dfa_states": states})
+
+
+def measure(text: str, timeout: float, target=_measure) -> dict:
     out = mp.Queue()
-    p = mp.Process(target=_measure, args=(text, out))
+    p = mp.Process(target=target, args=(text, out))
     p.start()
     p.join(timeout)
     if p.is_alive():
-        p.terminate()
+        try:
+            os.killpg(p.pid, signal.SIGKILL) if target is _measure_theirs else p.terminate()
+        except ProcessLookupError:
+            pass
         p.join()
         return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
                 "status": "timeout"}
@@ -107,11 +127,14 @@ def main() -> None:
     rows = []
     for family, n, text in instances(args.quick):
         row = {"family": family, "n": n, **measure(text, args.timeout)}
-        t_mona, s_mona = theirs(text)
-        row.update({"ltlf2dfa_s": t_mona, "ltlf2dfa_states": s_mona, "formula": text})
+        mona = measure(text, args.timeout, _measure_theirs)
+        row.update({"ltlf2dfa_s": mona.get("ltlf2dfa_s"),
+                    "ltlf2dfa_states": mona.get("ltlf2dfa_states"),
+                    "ltlf2dfa_status": mona["status"], "formula": text})
         rows.append(row)
         print(f"{family:9s} n={n:2d} {row['status']:8s} states={row['states']} "
-              f"transitions={row['transitions']} dfa={row['dfa_s']}s json={row['json_s']}s",
+              f"transitions={row['transitions']} dfa={row['dfa_s']}s json={row['json_s']}s "
+              f"ltlf2dfa={row['ltlf2dfa_s']}s/{row['ltlf2dfa_states']} ({row['ltlf2dfa_status']})",
               flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     with open(args.out / "dfa.csv", "w", newline="") as fh:
