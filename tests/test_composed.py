@@ -97,7 +97,7 @@ def test_composed_task_solves_as_the_product_automaton(pair, objective, order):
     expected = values(product, prod, objective)[p0]
     stats = model_stats(composed, order=order)
     assert {k: stats[k] for k in counts} == counts
-    res = solve(composed, objective, epsilon=1e-9, order=order)
+    res = solve(composed, objective, epsilon=1e-9, order=order, check_strategy=True)
     assert close(res.value, expected, 1e-6), (res.value, expected)
     assert close(res.stats["strategy_value"], expected, 1e-6)
     ref = explicit_solve(composed, objective, epsilon=1e-9)
