@@ -4,6 +4,8 @@ The JSON fields are a contract (docs/cli.md): ``states`` (how many),
 ``initial``, ``accepting`` (sorted list), ``atoms`` (list) and
 ``transitions`` (a list of ``{"from": i, "to": j, "guard": "a & !b"}`` with
 guards in ltlf.lark syntax, so they re-parse with ``parse_ltlf``).
+``dfa_stats`` (``symsg dfa --stats``) reports sizes and the decomposition
+into conjuncts without listing transitions.
 """
 
 from __future__ import annotations
@@ -12,10 +14,18 @@ import json
 from typing import TYPE_CHECKING
 
 from symsg.errors import InputError
+from symsg.logic.guards import guard_text
 from symsg.logic.printer import to_text
 
 if TYPE_CHECKING:  # dfa.py re-exports these functions, so import it lazily
     from symsg.logic.dfa import DFA
+
+
+def guard_texts(dfa: "DFA") -> tuple[str, ...]:
+    """The printed guard of every transition, in order."""
+    if len(dfa.texts) == len(dfa.transitions):
+        return dfa.texts
+    return tuple(guard_text(g) for _, _, g in dfa.transitions)
 
 
 def dfa_to_json(dfa: "DFA") -> dict:
@@ -25,8 +35,44 @@ def dfa_to_json(dfa: "DFA") -> dict:
         "initial": dfa.initial,
         "accepting": sorted(dfa.accepting),
         "atoms": list(dfa.atoms),
-        "transitions": [{"from": src, "to": dst, "guard": to_text(guard)}
-                        for src, dst, guard in dfa.transitions],
+        "transitions": [{"from": src, "to": dst, "guard": text}
+                        for (src, dst, _), text in zip(dfa.transitions, guard_texts(dfa))],
+    }
+
+
+#: the whole task's minimal DFA is counted (not printed) when its conjuncts' product is at most
+_COUNT_WHOLE_UP_TO = 1 << 16
+
+
+def dfa_stats(formula) -> dict:
+    """States and decomposition of a task, with no transition listed (``symsg dfa --stats``).
+
+    ``conjuncts``: each top-level conjunct's minimal DFA (states, transitions,
+    accepting states); ``product_bound``: the product of their states;
+    ``task``: what the game uses, ``"minimal"`` (one DFA) or ``"composed"``;
+    ``states``/``transitions``: the whole task's minimal DFA, counted when
+    the product bound is at most 65,536 (else null).
+    """
+    from symsg.logic.dfa import minimal_automaton, task_automata
+    from symsg.logic.ltlf_ast import atoms
+    from symsg.logic.simplify import nnf, simplify
+
+    tasks = task_automata(formula)
+    whole = None
+    if tasks.dfa is not None:
+        whole = (tasks.dfa.num_states, len(tasks.dfa.transitions))
+    elif tasks.product_bound <= _COUNT_WHOLE_UP_TO:
+        aut = minimal_automaton(simplify(nnf(simplify(formula))), tuple(sorted(atoms(formula))))
+        whole = (aut.num_states, aut.num_transitions())
+    return {
+        "atoms": sorted(atoms(formula)),
+        "conjuncts": [{"formula": to_text(c), "states": d.num_states,
+                       "transitions": len(d.transitions), "accepting": len(d.accepting)}
+                      for c, d in tasks.parts],
+        "product_bound": tasks.product_bound,
+        "task": "composed" if tasks.composed else "minimal",
+        "states": whole[0] if whole else None,
+        "transitions": whole[1] if whole else None,
     }
 
 
@@ -43,8 +89,8 @@ def dfa_to_dot(dfa: "DFA", name: str = "dfa") -> str:
         shape = "doublecircle" if q in dfa.accepting else "circle"
         lines.append(f"  {q} [shape={shape}];")
     lines.append(f"  __start -> {dfa.initial};")
-    for src, dst, guard in dfa.transitions:
-        lines.append(f"  {src} -> {dst} [label={_dot_string(to_text(guard))}];")
+    for (src, dst, _), text in zip(dfa.transitions, guard_texts(dfa)):
+        lines.append(f"  {src} -> {dst} [label={_dot_string(text)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 
