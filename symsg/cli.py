@@ -449,7 +449,8 @@ def cmd_export(args) -> int:
 
 def cmd_dfa(args) -> int:
     _need(args, "spec")
-    from symsg.logic.dfa import dfa_to_dot, dfa_to_json, ltlf_to_dfa
+    from symsg.logic.dfa import ltlf_to_dfa
+    from symsg.logic.dfa_export import dfa_to_dot, dfa_to_json
     from symsg.logic.spec import read_spec
 
     spec = read_spec(args.spec)

@@ -10,7 +10,7 @@ import pytest
 
 from symsg.errors import InputError
 from symsg.logic.dfa import ltlf_to_dfa
-from symsg.logic.dfa_export import dfa_command_output, dfa_to_dot, dfa_to_json
+from symsg.logic.dfa_export import dfa_to_dot, dfa_to_json
 from symsg.logic.ltlf_ast import eval_prop
 from symsg.logic.ltlf_parser import parse_ltlf
 
@@ -101,18 +101,20 @@ def test_dot_lists_every_state_and_transition():
     assert "__start -> 0;" in dot
 
 
-def test_dfa_command_output_keeps_named_propositions_as_atoms(tmp_path):
+def test_dfa_command_keeps_named_propositions_as_atoms(tmp_path, capsys):
+    from symsg.cli import main
+
     spec = tmp_path / "arch.ltlf"
     spec.write_text("support1 := (at red l2) | (at yellow l2)\n"
                     "support2 := (at red l3) | (at yellow l3)\n"
                     "blue_top := (at blue l4)\n"
                     "F(support1 & support2 & blue_top) & G(!(support1 & support2) -> !blue_top)\n")
-    data = json.loads(dfa_command_output(str(spec), "json"))
+    assert main(["dfa", str(spec), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
     assert data["atoms"] == ["blue_top", "support1", "support2"]
     assert data["states"] == ltlf_to_dfa(parse_ltlf(ARCH)).num_states
-    assert dfa_command_output(str(spec), "dot").startswith("digraph")
-    with pytest.raises(InputError):
-        dfa_command_output(str(spec), "yaml")
+    assert main(["dfa", str(spec), "--dot"]) == 0
+    assert capsys.readouterr().out.startswith("digraph")
 
 
 # --- optional: language equivalence with LTLf2DFA + MONA (skipped unless installed) -----------

@@ -20,7 +20,6 @@ import time
 from dataclasses import dataclass, field
 
 from symsg.errors import InputError
-from symsg.logic.dfa_export import dfa_to_dot, dfa_to_json  # noqa: F401  (re-exported)
 from symsg.logic.diagrams import Diagrams, LetterAutomaton
 from symsg.logic.guards import GuardPrinter
 from symsg.logic.ltlf_ast import Formula, LAnd, LOr, atoms, eval_prop

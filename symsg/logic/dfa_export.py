@@ -10,14 +10,12 @@ into conjuncts without listing transitions.
 
 from __future__ import annotations
 
-import json
 from typing import TYPE_CHECKING
 
-from symsg.errors import InputError
 from symsg.logic.guards import guard_text
 from symsg.logic.printer import to_text
 
-if TYPE_CHECKING:  # dfa.py re-exports these functions, so import it lazily
+if TYPE_CHECKING:  # dfa_export imports dfa, never the other way round
     from symsg.logic.dfa import DFA
 
 
@@ -93,20 +91,3 @@ def dfa_to_dot(dfa: "DFA", name: str = "dfa") -> str:
         lines.append(f"  {src} -> {dst} [label={_dot_string(text)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-
-def dfa_command_output(spec_path: str, fmt: str = "json") -> str:
-    """What ``symsg dfa SPEC --json|--dot`` prints: the minimal DFA of the spec's task.
-
-    Named propositions of the spec stay atoms of the DFA (as the model layer uses it).
-    """
-    if fmt not in ("json", "dot"):
-        raise InputError(f"unknown DFA output format '{fmt}' (expected 'json' or 'dot')")
-    from symsg.logic.dfa import ltlf_to_dfa
-    from symsg.logic.spec import read_spec
-
-    spec = read_spec(spec_path)
-    dfa = ltlf_to_dfa(spec.formula)
-    if fmt == "json":
-        return json.dumps(dfa_to_json(dfa), indent=2) + "\n"
-    return dfa_to_dot(dfa)
