@@ -24,8 +24,8 @@ from typing import Iterator
 import numpy as np
 
 from symsg.explicit.csr import sorted_unique_first
+from symsg.model.ir import DEADLOCK
 from symsg.explicit.qualitative import GraphIndex, attractor
-from symsg.explicit.statespace import DEADLOCK_NAME
 
 
 def choice_values(graph, x: np.ndarray, costs: np.ndarray | None) -> np.ndarray:
@@ -102,7 +102,7 @@ class ExplicitStrategy:
         task is not yet accepted, in product order; decoded ``block`` states at a time."""
         p = self.product
         gg = p.game_graph
-        names = [a.name for a in gg.game.actions] + [DEADLOCK_NAME]   # index -1: deadlock
+        names = [a.name for a in gg.game.actions] + [DEADLOCK]   # index -1: deadlock
         mine = np.flatnonzero((p.owner == self.player) & ~p.target)
         for lo in range(0, len(mine), block):
             idx = mine[lo:lo + block]

@@ -38,7 +38,7 @@ import tempfile
 from pathlib import Path
 
 from symsg.errors import InputError
-from symsg.model.ir import ROBOT, Game, evaluate
+from symsg.model.ir import DEADLOCK, ROBOT, Game, evaluate
 
 FORMAT = "symsg-strategy/2"
 DD_FORMAT = "symsg-strategy-dd/2"
@@ -202,7 +202,7 @@ def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | 
     overrides; an explicit one (a model small enough for arrays) is a constant diagram and
     every robot state as an override.
     """
-    names = [a.name for a in game.actions] + ["<deadlock>"]
+    names = [a.name for a in game.actions] + [DEADLOCK]
     out = _header(game, DD_FORMAT, objective=objective, value=value, task=task)
     out["actions"] = names
     symbolic = _diagram(strategy)

@@ -52,6 +52,8 @@ ValueIndex = int
 ROBOT = 0
 HUMAN = 1
 PLAYERS = ("robot", "human")
+#: the action name of a deadlock's self-loop (the module docstring's semantics)
+DEADLOCK = "<deadlock>"
 
 
 # ---------------------------------------------------------------- expressions

@@ -10,7 +10,6 @@ from __future__ import annotations
 from symsg.model.ir import Action, Game, evaluate
 
 State = tuple[int, ...]
-DEADLOCK = "<deadlock>"
 
 
 def owner(game: Game, state: State) -> int:

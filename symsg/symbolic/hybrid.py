@@ -53,7 +53,6 @@ from .context import Context
 
 log = logging.getLogger(__name__)
 
-DEADLOCK = "<deadlock>"
 CHUNK = 1 << 16                 # maybe states expanded per numpy batch
 BYTES_PER_TRANSITION = 64       # local CSR + iteration temporaries, per transition (measured ~2x)
 BYTES_PER_STATE = 200           # codes, vectors, index arrays, per maybe state
@@ -423,7 +422,7 @@ class LocalGraph:
 
     def action_name(self, choice: int) -> str:
         a = int(self.choice_action[choice])
-        return DEADLOCK if a < 0 else self.game.actions[a].name
+        return ir.DEADLOCK if a < 0 else self.game.actions[a].name
 
     def restrict_player(self, player: int, choice: np.ndarray) -> "LocalGraph":
         """The same game with ``player`` fixed to ``choice[state]`` in its maybe states."""

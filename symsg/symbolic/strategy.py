@@ -27,13 +27,14 @@ from __future__ import annotations
 import logging
 from typing import Iterator
 
+from symsg.model import ir
+
 from . import qualitative
 from .context import Context
 from .qvalues import optimal
 
 log = logging.getLogger(__name__)
 
-DEADLOCK = "<deadlock>"
 
 
 class SymbolicStrategy:
@@ -50,7 +51,7 @@ class SymbolicStrategy:
         acts = self.ctx.game.actions
         if k <= 0:
             return None
-        return acts[k - 1].name if k <= len(acts) else DEADLOCK
+        return acts[k - 1].name if k <= len(acts) else ir.DEADLOCK
 
     def action(self, state: tuple[int, ...], q: int) -> str | None:
         k = int(round(self.add.eval(self.ctx.enc.full_assignment(state, q))))
