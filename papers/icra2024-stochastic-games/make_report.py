@@ -243,6 +243,29 @@ def certified_table() -> str:
                   "PRISM-games best (not certified)", "PRISM / symsg"], out)
 
 
+def scaling_sound_table() -> str:
+    """Symbolic certified (interval iteration) against plain iteration, engine only."""
+    rows = read("scaling-sound")
+    cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,4x8,5x8 --scenarios lost "
+           "--engines symbolic,symbolic-sound --out scaling-sound")
+    if rows is None:
+        return missing(cmd)
+    idx = by(rows, "instance", "engine")
+    out = []
+    for (inst, eng), r in sorted(idx.items(), key=lambda kv: (
+            int(kv[1]["objects"]), int(kv[1]["locations"]))):
+        snd = idx.get((inst, "symbolic-sound"))
+        if eng != "symbolic" or not snd or "ok" not in (r.get("status"), snd.get("status")):
+            continue
+        plain_s, sound_s = float(r["time_total_s"]), float(snd["time_total_s"])
+        out.append([inst, num(r.get("states")), value(r.get("value")),
+                    f"[{value(snd.get('lower'))}, {value(snd.get('upper'))}]",
+                    f"{num(r.get('iterations'))} / {num(snd.get('iterations'))}",
+                    secs(plain_s), secs(sound_s), f"{sound_s / plain_s:.2f}"])
+    return table(["instance", "states", "plain value", "certified [lower, upper]",
+                  "sweeps plain / sound", "plain (s)", "certified (s)", "ratio"], out)
+
+
 def tictactoe_table() -> str:
     rows = read("tictactoe")
     if rows is None:
@@ -398,6 +421,7 @@ def hybrid_table() -> str:
 
 TABLES = {
     "certified": certified_table,
+    "scaling-sound": scaling_sound_table,
     "pickplace-paper": lambda: pickplace_table(PAPER_SIZES, True),
     "pickplace-beyond": pickplace_beyond_table,
     "pickplace-lost": lost_table,
