@@ -203,6 +203,7 @@ class Game:
         res = mod.solve(self.ir, obj, epsilon=epsilon, sound=sound, timeout=timeout,
                         max_memory=max_memory, max_iterations=max_iterations,
                         check_strategy=check_strategy)
+        res.stats.setdefault("players", list(self.ir.players))
         for k, v in self.time_s.items():
             res.time_s.setdefault(k, v)
         if sound and not res.certified:

@@ -147,7 +147,8 @@ def test_shipped_examples_parse_and_check(domain, problem):
     d = read_domain(str(domain))
     p = read_problem(str(problem))
     assert d.actions and p.objects
-    assert all(a.agent is not None for a in d.actions)
+    # MA-PDDL: every action has an agent, or (a single-agent MDP) none has
+    assert len({a.agent is None for a in d.actions}) == 1
     check_problem(d, p)
 
 

@@ -351,6 +351,9 @@ class _DomainChecker(_Checker):
 
     def check_actions(self) -> None:
         spans: dict[str, Span | None] = {}
+        with_agent = next((a for a in self.domain.actions if a.agent is not None), None)
+        self.single_agent = with_agent is None
+        self.with_agent = with_agent
         for a in self.domain.actions:
             span = self.name_span(a.span, a.name)
             if a.name in spans:
@@ -362,9 +365,16 @@ class _DomainChecker(_Checker):
     def check_action(self, a: A.ActionDecl, name_span: Span | None) -> None:
         where = f"action '{a.name}'"
         if a.agent is None:
+            if self.single_agent:          # no action has an agent: the robot owns them all
+                scope = self.bind(a.parameters, {})
+                self.check_body(a, scope, where)
+                return
+            other = self.with_agent
             raise self.error(f"action '{a.name}' has no agent", name_span,
                              "add ':agent ?r - robot' (or '- human') after the action's name; "
-                             "the agent's type says which player owns the action")
+                             f"action '{other.name}' (at {self.at(self.name_span(other.span, other.name))}) "
+                             "has one, and a domain either gives every action an agent or none "
+                             "(then the robot owns every action)")
         self.check_typed([a.agent])
         players = [p for p in PLAYER_TYPES
                    if any(p in self.types.ancestors(t) for t in a.agent.types)]
@@ -376,6 +386,9 @@ class _DomainChecker(_Checker):
                              "an agent's type must be robot or human or a subtype of one, "
                              "e.g. (:types arm - robot person - human)")
         scope = self.bind((a.agent,) + a.parameters, {})
+        self.check_body(a, scope, where)
+
+    def check_body(self, a: A.ActionDecl, scope: dict, where: str) -> None:
         if a.precondition is not None:
             self.check_formula(a.precondition, scope, where, self.constants, "constant")
         if a.effect is not None:

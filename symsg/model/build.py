@@ -5,6 +5,10 @@ objects, ground (static join, relaxed reachability), expand effects into
 outcome distributions, synthesise mutex groups (Helmert 2009), encode atoms
 as finite-domain variables, compile the turn model, translate the task into
 an automaton. Every phase logs its sizes and is timed in ``game.info``.
+
+A domain in which no action has an ``:agent`` (classical PDDL, IPPC PPDDL) is a
+single-agent game, an MDP: the robot owns every action and moves every step
+(``game.info["players"] == ["robot"]``, turn model ``robot-only``).
 """
 
 from __future__ import annotations
@@ -17,12 +21,12 @@ from symsg.errors import SemanticError, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as ast
 from symsg.model.effects import expand_effect
 from symsg.model.encoding import make_encoding
-from symsg.model.grounding import ground_formula, instantiate
+from symsg.model.grounding import ground_formula, instantiate, single_agent
 from symsg.model.invariants import choose_groups
-from symsg.model.ir import FALSE, PLAYERS, Action, Game, Outcome
+from symsg.model.ir import FALSE, PLAYERS, ROBOT, Action, Game, Outcome
 from symsg.model.objects import make_universe
 from symsg.model.task import AtomResolver, build_task
-from symsg.model.turns import turn_model
+from symsg.model.turns import TurnModel, turn_model
 
 log = logging.getLogger(__name__)
 
@@ -65,6 +69,23 @@ def check_init(domain: ast.Domain, problem: ast.Problem, universe) -> None:
                                     t.span or a.span, source=src)
 
 
+def _turn_model(turns: ast.Turns | None, single: bool, problem: ast.Problem) -> TurnModel:
+    """The checked turn model; in a single-agent domain the robot moves every step.
+
+    That is the human-budget-0 model (one ``turn`` variable, always robot). A turn model
+    given for a single-agent domain is an error: it would have no human to hand over to.
+    """
+    if not single:
+        return turn_model(turns)
+    if turns is not None:
+        where = "the problem's (:turns ...) section" if turns is problem.turns else "--turns"
+        raise SemanticError(f"{where} sets a turn model, but no action of the domain has an "
+                            ":agent: the robot owns every action and moves every step",
+                            turns.span, source=problem.source if turns is problem.turns else None)\
+            .with_help("remove the turn model, or give every action an :agent (MA-PDDL)")
+    return TurnModel("human-budget", ROBOT, False, budget=0)
+
+
 def build_game(domain: ast.Domain, problem: ast.Problem, spec=None,
                turns: ast.Turns | None = None) -> Game:
     """The game of ``problem`` in ``domain`` with task ``spec`` (default F(goal)).
@@ -82,7 +103,8 @@ def build_game(domain: ast.Domain, problem: ast.Problem, spec=None,
         t0 = now
 
     warnings.extend(_run_frontend_checks(domain, problem))
-    model = turn_model(turns if turns is not None else problem.turns)
+    single = single_agent(domain)
+    model = _turn_model(turns if turns is not None else problem.turns, single, problem)
     universe = make_universe(domain, problem)
     check_init(domain, problem, universe)
     lap("check")
@@ -149,7 +171,8 @@ def build_game(domain: ast.Domain, problem: ast.Problem, spec=None,
                            for k in sorted({v.kind for v in variables})},
         "mutex_groups": [{"name": v.name, "atoms": [a for a in v.atoms if a is not None],
                           "none": None in v.atoms} for v in enc.variables if v.kind == "group"],
-        "turn_model": model.kind,
+        "players": ["robot"] if single else list(PLAYERS),
+        "turn_model": "robot-only" if single else model.kind,
         "dfa_atoms": list(tk.dfa_atoms),
         "warnings": warnings,
         "time_s": times,

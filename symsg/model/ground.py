@@ -237,7 +237,7 @@ def simplify_effect(e: GEffect, known: dict[AtomText, bool], reached) -> GEffect
 
 @dataclass(frozen=True)
 class GroundAction:
-    """One instance of an action schema: the agent first among ``args``."""
+    """One instance of an action schema: the agent (if the domain has agents) first among ``args``."""
 
     schema: str
     args: tuple[str, ...]

@@ -13,7 +13,9 @@
    enabled; the others are dropped and unreachable atoms become false.
 
 The agent parameter (MA-PDDL ``:agent ?a - T``) is the first argument of every
-ground action; its declared type decides the player (robot or human).
+ground action; its declared type decides the player (robot or human). In a
+domain where no action has an agent (classical PDDL, IPPC PPDDL) the robot
+owns every action and the ground actions' arguments are the parameters alone.
 """
 
 from __future__ import annotations
@@ -79,11 +81,19 @@ def effect_predicates(domain: ast.Domain) -> frozenset[str]:
     return frozenset(out)
 
 
-def player_of(action: ast.ActionDecl, universe: Universe) -> int:
-    """Robot or human, from the declared type of the action's agent."""
+def single_agent(domain: ast.Domain) -> bool:
+    """No action has an ``:agent``: a single-agent (MDP) domain whose actions are the robot's."""
+    return all(a.agent is None for a in domain.actions)
+
+
+def player_of(action: ast.ActionDecl, universe: Universe, single: bool = False) -> int:
+    """Robot or human, from the declared type of the action's agent (robot if ``single``)."""
     if action.agent is None:
+        if single:
+            return ROBOT
         raise _error(f"action '{action.name}' has no agent", action,
-                     "add `:agent ?r - robot` (or `- human`) to say which player performs it")
+                     "add `:agent ?r - robot` (or `- human`) to say which player performs it, "
+                     "or remove every action's agent (then the robot owns them all)")
     players = set()
     for t in action.agent.types:
         if universe.is_subtype(t, "robot"):
@@ -288,9 +298,10 @@ def instantiate(domain: ast.Domain, problem: ast.Problem, universe: Universe) ->
     g = _Grounder(domain, universe, static_preds, static_true)
     facts = g.facts                                  # static facts, each once
     actions: list[GroundAction] = []
+    single = single_agent(domain)
     for schema in domain.actions:
-        player = player_of(schema, universe)
-        params = (schema.agent,) + tuple(schema.parameters)
+        player = player_of(schema, universe, single)
+        params = ((schema.agent,) if schema.agent is not None else ()) + tuple(schema.parameters)
         names = [p.name for p in params]
         if len(set(names)) != len(names):
             raise _error(f"action '{schema.name}' has two parameters with the same name", schema)

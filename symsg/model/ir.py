@@ -347,6 +347,14 @@ class Game:
     #: free-form provenance and statistics from grounding (atoms, ground actions, groups, ...)
     info: dict = field(default_factory=dict, compare=False, hash=False)
 
+    @property
+    def players(self) -> tuple[str, ...]:
+        """The players of the game: ``("robot",)`` for an MDP (a single-agent domain)."""
+        given = self.info.get("players")
+        if given is not None:
+            return tuple(given)
+        return tuple(PLAYERS[p] for p in (ROBOT, HUMAN) if any(a.player == p for a in self.actions))
+
     def var_index(self, name: str) -> VarIndex:
         for i, v in enumerate(self.variables):
             if v.name == name:
