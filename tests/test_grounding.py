@@ -99,7 +99,7 @@ def test_probabilistic_inside_when_gets_the_condition_and_identical_outcomes_mer
                             (Fraction(1, 4), frozenset())}
 
 
-def test_contradictory_effect_is_an_error_but_coinciding_parameters_are_not():
+def test_add_and_delete_follow_delete_then_add_as_written_and_by_coincidence():
     d = parse_domain("""
       (define (domain m) (:requirements :typing) (:types robot human l)
         (:predicates (at ?x - l))
@@ -117,10 +117,16 @@ def test_contradictory_effect_is_an_error_but_coinciding_parameters_are_not():
         A.DeleteEffect(A.Atom("at", (A.Variable("a"),))),
         A.AddEffect(A.Atom("at", (A.Variable("a"),))))))
     u = make_universe(d, p)
-    with pytest.raises(SemanticError, match="adds and deletes"):
-        task = instantiate(replace(d, actions=(bad,)), p, u)
-        for a in task.actions:
-            expand_effect(a.effect)
+    task = instantiate(replace(d, actions=(bad,)), p, u)
+    for a in task.actions:
+        for o in expand_effect(a.effect):          # the delete and the add both stay
+            assert {lit.add for lit in o.literals} == {True, False}
+    g = build_game(replace(d, actions=(bad,)), p)  # and the add wins: (at x) stays true
+    idx, var = next((i, v) for i, v in enumerate(g.variables) if "(at x)" in v.atoms)
+    true = var.atoms.index("(at x)")
+    assert g.initial[idx] == true
+    assert all(asg.value == true for a in g.actions for o in a.outcomes
+               for asg in o.assigns if asg.var == idx)
 
 
 def test_costs_unconditional_and_conditional():

@@ -66,10 +66,7 @@ def test_agent_of_both_players_is_an_error():
 # ---------------------------------------------------------------- effects
 
 @pytest.mark.parametrize("effect,ok", [
-    ("(and (p ?b) (not (p ?b)))", False),
-    ("(and (p ?b) (and (r) (not (p ?b))))", False),
     ("(probabilistic 0.5 (p ?b) 0.5 (not (p ?b)))", True),
-    ("(and (p ?b) (probabilistic 0.5 (not (p ?b))))", False),
     ("(and (p ?b) (when (r) (not (p ?b))))", True),
     ("(and (p ?b) (not (q ?b)))", True),
     ("(probabilistic 1/3 (r) 1/3 (r) 1/3 (r))", True),
@@ -87,6 +84,19 @@ def test_effect_checks(effect, ok):
     else:
         with pytest.raises(SemanticError):
             parse_domain(text)
+
+
+@pytest.mark.parametrize("effect", [
+    "(and (p ?b) (not (p ?b)))",
+    "(and (p ?b) (and (r) (not (p ?b))))",
+    "(and (p ?b) (probabilistic 0.5 (not (p ?b))))",
+])
+def test_add_and_delete_in_one_outcome_is_a_warning(effect):
+    from symsg.frontend.pddl_check import check_domain
+
+    warnings = check_domain(parse_domain(_domain(_action(effect))))
+    assert [w.message for w in warnings if "adds and deletes (p ?b)" in w.message]
+    assert all(w.span is not None for w in warnings)
 
 
 def test_quantified_variables_are_scoped():

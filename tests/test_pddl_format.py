@@ -8,6 +8,7 @@ mean nothing.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
 
@@ -88,7 +89,11 @@ problems = st.builds(
 @given(domains)
 def test_domain_round_trip(domain):
     text = format_domain(domain)
-    assert parse_domain(text, check=False) == domain, text
+    back = parse_domain(text, check=False)
+    # the parser adds the types used but not declared (undeclared parents, 'agent') as
+    # implicit declarations; everything else comes back as it was
+    assert replace(back, types=tuple(t for t in back.types if not t.implicit)) == domain, text
+    assert all(t.parents == ("object",) for t in back.types if t.implicit)
 
 
 @settings(max_examples=60, deadline=None)

@@ -197,11 +197,17 @@ Effect = Union[AddEffect, DeleteEffect, AndEffect, WhenEffect, ForallEffect, Pro
 
 @dataclass(frozen=True)
 class TypeDecl:
-    """A declared type and its parent types (``either`` parents allowed; default ``object``)."""
+    """A declared type and its parent types (``either`` parents allowed; default ``object``).
+
+    ``implicit`` marks a type the file uses without declaring it: MA-PDDL's predefined
+    ``agent``, or a parent type that is not declared itself (a subtype of ``object``, with
+    a warning from the checks). The parser adds them; they are not compared.
+    """
 
     name: str
     parents: tuple[str, ...] = ("object",)
     span: Span | None = _span()
+    implicit: bool = field(default=False, compare=False, hash=False, repr=False)
 
 
 @dataclass(frozen=True)

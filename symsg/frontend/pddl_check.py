@@ -4,10 +4,11 @@ Raises :class:`~symsg.errors.SemanticError` (span, source text, a help note: "di
 ..." with where the candidate was declared, or what to write) for names that are not
 declared, wrong arities, undeclared variables, actions without an MA-PDDL agent or with an
 agent that is neither a robot nor a human, bad probabilities (docs/semantics.md section 2),
-contradictory effects, duplicate definitions, wrongly typed objects, and unsupported
+duplicate definitions, wrongly typed objects, and unsupported
 metrics. Returns the warnings (:class:`~symsg.errors.Warning_`): a feature used without
 declaring its requirement (see :mod:`symsg.frontend.requirements`), a cost function used
-without declaring it.
+without declaring it, an outcome that adds and deletes the same atom (delete, then add),
+an undeclared parent type (read as a subtype of ``object``).
 
 ``check_domain`` and ``check_problem_alone`` need one file each and are run by the parser;
 the model layer calls ``check_problem(domain, problem)`` before grounding.
@@ -149,13 +150,23 @@ class _DomainChecker(_Checker):
         self.types = _Types(decls)
         if d.types:
             self.feature("typing", d.types[0].span)
-        declared = {t.name: t.span for t in d.types}
+        declared = {t.name: t.span for t in d.types if not t.implicit}
         for t in d.types:
             for parent in t.parents:
                 if not self.types.known(parent):
                     entry = A.TypedName(t.name, t.parents, t.span)
                     raise self.unknown("type", parent, self.type_span(entry, parent), declared,
                                        "declare it in (:types ...)")
+        for t in d.types:
+            if t.implicit and t.name != "agent" and t.span is not None:
+                child = next(c for c in d.types if t.name in c.parents)
+                span = self.type_span(A.TypedName(child.name, child.parents, child.span), t.name)
+                guess = did_you_mean(t.name, [n for n in declared if n != child.name]
+                                     + ["object", "agent"])
+                self.warn(f"type '{t.name}' is used as a parent but not declared; it is read as "
+                          "a subtype of object", span,
+                          f"did you mean '{guess}'?" if guess else
+                          f"declare it in (:types ...), e.g. '{t.name} - object'")
         for t in d.types:
             if t.name == "object":
                 continue
@@ -186,8 +197,9 @@ class _DomainChecker(_Checker):
                 raise self.error(f"duplicate predicate '{p.name}'", span,
                                  f"'{p.name}' is already declared at {self.at(spans[p.name])}")
             spans[p.name] = span
+            # the variables of a predicate declaration only name its positions: repeated
+            # names, as in (in ?obj ?obj) of IPC 2000's logistics, are fine
             self.check_typed(p.params)
-            self.duplicates("parameter", ((f"?{v.name}", v.span) for v in p.params))
         self.predicates = {p.name: p for p in d.predicates}
         self.pred_spans = spans
         fspans: dict[str, Span | None] = {}
@@ -322,7 +334,12 @@ class _DomainChecker(_Checker):
                              " + ".join(format_number(b.prob) for b in e.branches) + f" = {format_number(total)}")
 
     def check_contradictions(self, e: A.Effect, outer: list) -> None:
-        """No outcome may add and delete the same atom unconditionally (docs/semantics.md 2)."""
+        """Warn where an outcome adds and deletes the same atom unconditionally.
+
+        PDDL 2.1 (and every planner) applies the deletes first, then the adds, so the atom
+        ends up true; files rely on it (IPC parcprinter). It is still worth a warning: it
+        is often a mistake.
+        """
         direct: list = list(outer)
         nested: list[A.ProbabilisticEffect] = []
 
@@ -340,9 +357,9 @@ class _DomainChecker(_Checker):
         for x in direct:
             if isinstance(x, A.DeleteEffect) and x.atom in adds:
                 add = adds[x.atom]
-                raise self.error(f"this outcome both adds and deletes {_show_atom(x.atom)}",
-                                 x.span, f"the add is at {self.at(add.span)}; make them exclusive "
-                                         "(e.g. with when) or remove one")
+                self.warn(f"this outcome both adds and deletes {_show_atom(x.atom)}; the delete "
+                          "comes first, so the atom is true afterwards", x.span,
+                          f"the add is at {self.at(add.span)}; remove the delete if that is meant")
         for p in nested:
             for b in p.branches:
                 self.check_contradictions(b.effect, direct)

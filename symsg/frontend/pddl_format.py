@@ -173,8 +173,9 @@ def format_domain(domain: A.Domain) -> str:
     parts = [f"(define (domain {domain.name})"]
     if domain.requirements:
         parts.append(_section(":requirements", [":" + r for r in domain.requirements]))
-    if domain.types:
-        entries = tuple(A.TypedName(t.name, t.parents) for t in domain.types)
+    declared = tuple(t for t in domain.types if not t.implicit)
+    if declared:
+        entries = tuple(A.TypedName(t.name, t.parents) for t in declared)
         parts.append(_section(":types", _typed(entries, False)))
     if domain.constants:
         parts.append(_section(":constants", _typed(domain.constants, False)))

@@ -124,6 +124,7 @@ class _Builder(Transformer):
         super().__init__()
         self.path = path
         self.text = text
+        self.type_refs: set[str] = set()    # every type name used in a typed list
 
     # ---------------------------------------------------------------- helpers
 
@@ -149,9 +150,11 @@ class _Builder(Transformer):
     vars = names
 
     def type(self, meta, children):
+        self.type_refs.add(str(children[0]).lower())
         return ((str(children[0]).lower(),), [children[0]])
 
     def either_type(self, meta, children):
+        self.type_refs.update(str(c).lower() for c in children)
         return (tuple(str(c).lower() for c in children), list(children))
 
     def _group(self, children, strip: bool) -> list[A.TypedName]:
@@ -250,7 +253,7 @@ class _Builder(Transformer):
                 actions.append(item)
             else:
                 parts[item[0]].extend(item[1])
-        return A.Domain(name, tuple(parts["requirements"]), tuple(parts["types"]),
+        return A.Domain(name, tuple(parts["requirements"]), _implicit_types(parts["types"], self.type_refs),
                         tuple(parts["constants"]), tuple(parts["predicates"]),
                         tuple(parts["functions"]), tuple(actions), self._span(meta), self.path,
                         self.text)
@@ -413,6 +416,24 @@ class _Builder(Transformer):
         return A.Problem(name, domain_name, tuple(requirements), tuple(objects), tuple(init),
                          single.get("goal"), single.get("metric"), single.get("turns"),
                          self._span(meta), self.path, self.text)
+
+
+def _implicit_types(types: list[A.TypeDecl], refs: set[str]) -> tuple[A.TypeDecl, ...]:
+    """The declared types plus the implicit ones (see :class:`~symsg.frontend.pddl_ast.TypeDecl`).
+
+    An undeclared parent type becomes a subtype of ``object`` (as most PDDL tools read it;
+    the checks warn at it, so that a misspelling is still seen); MA-PDDL's ``agent`` is
+    predefined like ``object`` and is added, silently, whenever it is used undeclared.
+    """
+    declared = {t.name for t in types} | {"object"}
+    extra: dict[str, A.TypeDecl] = {}
+    for t in types:
+        for parent in t.parents:
+            if parent not in declared and parent not in extra:
+                extra[parent] = A.TypeDecl(parent, ("object",), t.span, implicit=True)
+    if "agent" in refs and "agent" not in declared and "agent" not in extra:
+        extra["agent"] = A.TypeDecl("agent", ("object",), None, implicit=True)
+    return tuple(types) + tuple(extra.values())
 
 
 def _parse(text: str, path: str, start: str):

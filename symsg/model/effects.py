@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from symsg.errors import SemanticError, Span
+from symsg.errors import Span
 from symsg.frontend import pddl_ast as ast
 from symsg.model.ground import (
     PTRUE, AtomText, GAdd, GAnd, GDel, GEffect, GProb, GWhen, PFormula, pand,
@@ -94,18 +94,11 @@ def _merge(dist: _Dist) -> _Dist:
 def expand_effect(e: GEffect) -> tuple[GroundOutcome, ...]:
     """The outcome distribution of ``e`` (probabilities sum to 1).
 
-    Raises :class:`SemanticError` at the delete when one outcome unconditionally adds and
-    deletes the same atom *as written* (``(p ?x)`` and ``(not (p ?x))``): that is a
-    contradiction in the file. Coincidences of grounding (``(not (at ?from)) (at ?to)``
-    with ``?from = ?to``) follow PDDL's delete-then-add rule and are fine.
+    An outcome that adds and deletes the same atom follows PDDL 2.1's delete-then-add
+    rule (the atom is true afterwards), whether written so (the frontend checks warn) or
+    by a coincidence of grounding (``(not (at ?from)) (at ?to)`` with ``?from = ?to``).
     """
     dist = _expand(e, PTRUE)
-    for _, lits in dist:
-        adds = {(l.atom, l.lifted): l for l in lits if l.add and l.cond == PTRUE}
-        for l in lits:
-            if not l.add and l.cond == PTRUE and (l.atom, l.lifted) in adds:
-                raise SemanticError(f"this effect adds and deletes {l.atom} in the same outcome",
-                                    l.span).with_help("remove the add or the delete")
     total = sum((p for p, _ in dist), Fraction(0))
     if total != 1:
         raise ValueError(f"outcome probabilities sum to {total}")  # internal: _expand keeps sums
