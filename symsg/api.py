@@ -272,16 +272,22 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
         raise InputError(f"no such problem file: {ppath}")
     from symsg.frontend import pddl_parser
 
-    prob = pddl_parser.read_problem(str(ppath))
+    prob, inline = pddl_parser.read_task(str(ppath))      # the domain may be in the same file
     if domain is not None:
         dpath = Path(domain)
         if dpath.is_dir():
             raise InputError(f"the domain file {dpath} is a folder")
         if not dpath.is_file():
             raise InputError(f"no such domain file: {dpath}")
+        dom = _read_domain_of(dpath, prob)
+    elif inline is not None:
+        dpath, dom = ppath, inline
+        if dom.name != prob.domain_name:
+            raise InputError(f"{ppath} defines domain '{dom.name}', but its problem is of domain "
+                             f"'{prob.domain_name}'")
     else:
         dpath = find_domain(ppath, prob)
-    dom = _read_domain_of(dpath, prob)
+        dom = _read_domain_of(dpath, prob)
     sp = None
     if spec is not None:
         from symsg.logic.spec import read_spec

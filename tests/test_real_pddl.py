@@ -3,6 +3,9 @@ add-and-delete of one atom, repeated and shadowing variable names (docs/pddl.md)
 
 from __future__ import annotations
 
+import re
+from fractions import Fraction
+
 import pytest
 
 from symsg.api import Game
@@ -160,3 +163,207 @@ def test_parser_ast_marks_no_declared_type_implicit():
     d = parse_domain(MA)
     assert [t.name for t in d.types if not t.implicit] == ["robot", "human", "box"]
     assert A.TypeDecl("agent") == next(t for t in d.types if t.name == "agent")
+
+
+# ---------------------------------------------------------------- refused features, by name
+
+FEATURE_DOMAIN = """(define (domain d) (:requirements :strips)
+  (:predicates (p) (q ?x))
+  {section}
+  (:action a :parameters (?x) :precondition {pre} :effect {eff}))"""
+
+
+@pytest.mark.parametrize("section,pre,eff,message,at", [
+    ("(:derived (q ?x) (p))", "(p)", "(p)", "derived predicates (:derived) are not supported", ":derived"),
+    ("(:durative-action m :parameters () :duration (= ?duration 1)\n  :condition (at start (p)) :effect (at end (p)))",
+     "(p)", "(p)", "durative actions (:durative-action) are not supported", ":durative-action"),
+    ("(:constraints (always (p)))", "(p)", "(p)", "state trajectory constraints (:constraints) are not supported", ":constraints"),
+    ("(:axiom :vars (?x) :context (p) :implies (q ?x))", "(p)", "(p)", "axioms (:axiom) are not supported", ":axiom"),
+    ("", "(> (fuel ?x) 1)", "(p)", "numeric conditions are not supported", "(> (fuel"),
+    ("", "(= (fuel ?x) 1)", "(p)", "numeric conditions are not supported", "(= (fuel"),
+    ("", "(preference p1 (p))", "(p)", "preferences (preference ...) are not supported", "(preference"),
+    ("", "(p)", "(assign (fuel ?x) 3)", "numeric fluents (fuel) are not supported", "(assign"),
+    ("", "(p)", "(scale-up (total-cost) 2)", "numeric effects (scale-up ...) are not supported", "(scale-up"),
+    ("", "(p)", "(increase (total-cost) (fuel ?x))", "the amount of (increase (total-cost) ...) must be a number", "(fuel ?x)"),
+    ("", "(p)", "(decrease (total-cost) 1)", "(decrease (total-cost) ...) lowers the cost", "(decrease"),
+    ("", "(p)", "(oneof (p) (q ?x))", "non-deterministic effects (oneof) are not supported", "(oneof"),
+    ("", "(p)", "(increase (reward) 5)", "a reward gained by an action is not supported", "(increase (reward)"),
+])
+def test_an_unsupported_feature_is_refused_by_name_at_its_position(section, pre, eff, message, at):
+    from symsg.errors import InputError
+
+    text = FEATURE_DOMAIN.format(section=section, pre=pre, eff=eff)
+    with pytest.raises(InputError) as exc:
+        parse_domain(text, "d.pddl")
+    err = exc.value
+    assert err.message == message
+    line = text.splitlines()[err.span.line - 1]
+    assert line[err.span.col - 1:].startswith(at)
+
+
+def test_declaring_an_unsupported_requirement_is_only_a_warning():
+    text = FEATURE_DOMAIN.format(section="", pre="(p)", eff="(p)").replace(
+        ":strips", ":strips :derived-predicates :fluents")
+    w = check_domain(parse_domain(text))
+    msgs = [x.message for x in w]
+    assert any(":derived-predicates, but symsg does not support derived predicates" in m for m in msgs)
+    assert any(":fluents, but symsg does not support numeric fluents" in m for m in msgs)
+    assert all(x.span is not None and x.span.line == 1 for x in w if "declares" in x.message)
+
+
+@pytest.mark.parametrize("extra,message", [
+    ("(:constraints (always (p)))", "state trajectory constraints (:constraints) are not supported"),
+    ("(:length (:serial 5))", "the plan length hint (:length) is not supported"),
+    ("(:metric minimize (+ (total-cost) 1))", "metric expressions are not supported"),
+])
+def test_unsupported_problem_sections_are_refused_by_name(extra, message):
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError, match=re.escape(message)):
+        parse_problem(f"(define (problem p) (:domain d) (:init) (:goal (p)) {extra})")
+
+
+def test_timed_initial_literals_are_refused_by_name():
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError, match=r"timed initial literals \(at t \.\.\.\) are not supported") as exc:
+        parse_problem("(define (problem p) (:domain d)\n  (:init (p) (at 10 (q)))\n  (:goal (p)))")
+    assert (exc.value.span.line, exc.value.span.col) == (2, 14)
+
+
+# ---------------------------------------------------------------- one file, domain and problem
+
+def _write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_a_file_with_domain_and_problem_is_solved_as_it_is(tmp_path):
+    import symsg
+    from symsg.api import examples_dir
+
+    ex = examples_dir() / "flat-tire"
+    combined = (ex / "domain.pddl").read_text() + "\n" + (ex / "problem.pddl").read_text()
+    path = _write(tmp_path, "p01.pddl", combined)
+    together = symsg.load(path).build("explicit").solve("pmax").value
+    apart = symsg.load(ex / "problem.pddl").build("explicit").solve("pmax").value
+    assert together == pytest.approx(apart, abs=1e-12) and together > 0.5
+    # the problem first, then the domain, works too
+    path2 = _write(tmp_path, "p02.pddl", (ex / "problem.pddl").read_text() + (ex / "domain.pddl").read_text())
+    assert symsg.load(path2).build("explicit").solve("pmax").value == pytest.approx(apart, abs=1e-12)
+
+
+def test_a_file_with_two_problems_or_no_problem_is_an_error(tmp_path):
+    from symsg.errors import InputError
+    from symsg.frontend.pddl_parser import read_task
+
+    two = MA + MA_PROBLEM + MA_PROBLEM.replace("relay-1", "relay-2")
+    with pytest.raises(InputError, match=r"this file holds 2 problems \('relay-1', 'relay-2'\)") as exc:
+        read_task(str(_write(tmp_path, "two.pddl", two)))
+    assert exc.value.span.line > 10
+    with pytest.raises(InputError, match="this file holds 2 domains"):
+        read_task(str(_write(tmp_path, "dom.pddl", MA + MA.replace("domain relay", "domain other"))))
+    with pytest.raises(InputError) as exc:
+        read_task(str(_write(tmp_path, "dom1.pddl", MA)))
+    assert "this is a domain file, but a problem file was expected here" in exc.value.render()
+    problem, domain = read_task(str(_write(tmp_path, "plain.pddl", MA_PROBLEM)))
+    assert domain is None and problem.name == "relay-1"
+
+
+# ---------------------------------------------------------------- CoDMAP's :private
+
+PRIVATE = """
+(define (domain relay)
+  (:requirements :typing :multi-agent :unfactored-privacy)
+  (:types robot human - agent  box)
+  (:predicates (at ?b - box)
+     (:private ?a - human (seen ?a - agent)))
+  (:action push :agent ?r - robot :parameters (?b - box) :effect (at ?b))
+  (:action look :agent ?h - human :parameters (?b - box) :precondition (at ?b) :effect (seen ?h))
+  (:action idle :agent ?h - human))
+"""
+
+
+def test_private_predicates_and_objects_are_read():
+    problem = """(define (problem relay-1) (:domain relay)
+      (:objects r - robot (:private h h - human) b - box)
+      (:init) (:goal (at b)))"""
+    d, p = parse_domain(PRIVATE), parse_problem(problem)
+    assert [x.name for x in d.predicates] == ["at", "seen"]
+    assert [o.name for o in p.objects] == ["r", "h", "b"]
+    assert Game(build_game(d, p), "explicit").solve("pmax").value == 1.0
+
+
+# ---------------------------------------------------------------- PPDDL rewards as costs
+
+REWARDS = """
+(define (domain grab)
+  (:requirements :typing :probabilistic-effects :rewards)
+  (:types block)
+  (:predicates (on-table ?b - block) (holding ?b - block) (hand-empty))
+  (:action pick :parameters (?b - block) :precondition (and (on-table ?b) (hand-empty))
+    :effect (and (probabilistic 3/4 (and (holding ?b) (not (on-table ?b)) (not (hand-empty))))
+                 (decrease (reward) 2))))
+(define (problem grab-1) (:domain grab) (:objects a - block) (:init (on-table a) (hand-empty) (= (reward) 0))
+  (:goal (holding a)) (:goal-reward 1000) (:metric maximize (reward)))
+"""
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_ppddl_rewards_are_costs_and_the_objective_is_rmin(tmp_path, engine):
+    import symsg
+
+    path = _write(tmp_path, "grab.pddl", REWARDS)
+    game = symsg.load(path).build(engine)
+    assert any("the goal reward 1000 is not used" in w.message for w in game.warnings)
+    res = game.solve()
+    # each pick loses 2 and succeeds w.p. 3/4: 2 * 4/3 expected
+    assert res.objective == "rmin" and res.value == pytest.approx(8 / 3, rel=1e-5)
+
+
+def test_ppddl_goal_reward_without_costs_means_pmax(tmp_path):
+    import symsg
+
+    path = _write(tmp_path, "grab.pddl", REWARDS.replace("(decrease (reward) 2)", ""))
+    game = symsg.load(path).build("explicit")
+    assert any("the default objective is pmax" in str(w.notes) for w in game.warnings)
+    res = game.solve()
+    assert res.objective == "pmax" and res.value == 1.0
+
+
+# ---------------------------------------------------------------- numbers and messages
+
+def test_decimal_exponents_are_probabilities():
+    d = parse_domain(FEATURE_DOMAIN.format(section="", pre="(p)", eff="(probabilistic 1e-1 (p) 9E-1 (q ?x))"))
+    assert [b.prob for b in d.actions[0].effect.branches] == [Fraction(1, 10), Fraction(9, 10)]
+
+
+def test_a_single_probability_above_one_says_so():
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError) as exc:
+        parse_domain(FEATURE_DOMAIN.format(section="", pre="(p)", eff="(probabilistic 1.8 (p))"))
+    assert exc.value.message == "the probability 1.8 is more than 1"
+    assert "1.8 = 1.8" not in exc.value.render()
+
+
+def test_a_misspelt_keyword_is_reported_at_the_keyword():
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError) as exc:
+        parse_domain(FEATURE_DOMAIN.format(section="", pre="(p)", eff="(probabilstic 0.5 (p))"))
+    assert exc.value.message == "unknown keyword 'probabilstic'"
+    assert "did you mean 'probabilistic'?" in exc.value.render()
+    assert exc.value.span.col == FEATURE_DOMAIN.format(section="", pre="(p)", eff="(probabilstic").splitlines()[3].index("probabilstic") + 1
+
+
+def test_expected_lists_fit_the_form_they_are_in():
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError) as exc:
+        parse_domain(FEATURE_DOMAIN.format(section="", pre="(p)", eff="(when (and (p) ?x) (p))"))
+    assert exc.value.message == "unexpected '?x' in (and ...); expected one of: '(', ')'"
+    with pytest.raises(InputError) as exc:
+        parse_problem("(define (problem p) (:domain d) (:objects - board a) (:init) (:goal (p)))")
+    assert "a typed list names the objects before their type" in exc.value.render()

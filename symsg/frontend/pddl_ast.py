@@ -187,6 +187,9 @@ class IncreaseEffect:
     function: str
     amount: Fraction
     span: Span | None = _span()
+    #: the fluent as the file wrote it when that was not (increase (total-cost) k): "reward"
+    #: for PPDDL's (decrease (reward) k), which symsg reads as a cost k (not compared)
+    written: str | None = field(default=None, compare=False, hash=False, repr=False)
 
 
 Effect = Union[AddEffect, DeleteEffect, AndEffect, WhenEffect, ForallEffect, ProbabilisticEffect,
@@ -283,6 +286,8 @@ class Metric:
     direction: str            # "minimize" | "maximize"
     function: str             # "total-cost"
     span: Span | None = _span()
+    #: written as PPDDL's (:metric maximize (reward)), read as minimize (total-cost) (not compared)
+    reward: bool = field(default=False, compare=False, hash=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -299,3 +304,5 @@ class Problem:
     path: str | None = field(default=None, compare=False, hash=False, repr=False)
     #: the (normalised) text it was parsed from, for diagnostics (not compared)
     source: str | None = field(default=None, compare=False, hash=False, repr=False)
+    #: PPDDL's (:goal-reward R); symsg reads rewards as costs and does not use it (docs/pddl.md)
+    goal_reward: Fraction | None = None

@@ -22,7 +22,7 @@ from typing import Iterable
 from symsg.errors import Note, SemanticError, Span, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_format import format_number
-from symsg.frontend.requirements import expand
+from symsg.frontend.requirements import UNSUPPORTED, expand
 from symsg.frontend.source import span_of_word, type_span
 
 PROB_TOLERANCE = Fraction(1, 10**9)
@@ -209,10 +209,11 @@ class _DomainChecker(_Checker):
                 raise self.error(f"duplicate function '{f.name}'", span,
                                  f"'{f.name}' is already declared at {self.at(fspans[f.name])}")
             fspans[f.name] = span
-            if f.name != "total-cost" or f.params:
+            if f.name not in ("total-cost", "reward") or f.params:
                 raise self.error(f"unsupported function '{f.name}'", span,
-                                 "symsg supports only the action-cost function (total-cost)")
-            self.feature("action-costs", f.span)
+                                 "symsg supports only the action-cost function (total-cost) "
+                                 "(and PPDDL's (reward), read as costs)")
+            self.feature("action-costs" if f.name == "total-cost" else "rewards", f.span)
 
     # ---------------------------------------------------------------- terms, atoms, formulas
 
@@ -309,10 +310,13 @@ class _DomainChecker(_Checker):
             for b in e.branches:
                 self.check_effect(b.effect, scope, where)
         elif isinstance(e, A.IncreaseEffect):
+            if e.written == "reward":          # PPDDL's (decrease (reward) k): a cost k
+                self.feature("rewards", e.span)
+                return
             self.feature("action-costs", e.span)
             span = self.name_span(e.span, e.function)
             if e.function != "total-cost":
-                raise self.error(f"unsupported function '{e.function}' in increase", span,
+                raise self.error(f"numeric fluents ({e.function}) are not supported", span,
                                  "symsg supports only (increase (total-cost) k)")
             if not any(f.name == "total-cost" for f in self.domain.functions):
                 self.warn("(total-cost) is used but not declared", span,
@@ -329,6 +333,9 @@ class _DomainChecker(_Checker):
                                  "probabilities must be between 0 and 1")
             total += b.prob
         if total > 1 + PROB_TOLERANCE:
+            if len(e.branches) == 1:
+                raise self.error(f"the probability {format_number(total)} is more than 1", e.branches[0].span,
+                                 "a probability lies between 0 and 1")
             raise self.error(f"the probabilities of this effect sum to {format_number(total)}, more than 1",
                              self.name_span(e.span, "probabilistic"),
                              " + ".join(format_number(b.prob) for b in e.branches) + f" = {format_number(total)}")
@@ -412,6 +419,14 @@ class _DomainChecker(_Checker):
             self.check_effect(a.effect, scope, where)
             self.check_contradictions(a.effect, [])
 
+    def unsupported_requirements(self, declared: Iterable[str], span: Span | None) -> None:
+        """Warn at each declared flag that names a feature symsg refuses where it is used."""
+        for req in declared:
+            if req in UNSUPPORTED:
+                self.warn(f"the file declares :{req}, but symsg does not support "
+                          f"{UNSUPPORTED[req]}; using them is an error",
+                          self.name_span(span, ":" + req) if span else None)
+
     def requirement_warnings(self, declared: Iterable[str]) -> None:
         have = expand(declared)
         for req, span in self.features.items():
@@ -431,6 +446,7 @@ def check_domain(domain: A.Domain) -> list[Warning_]:
     c.check_types()
     c.check_declarations()
     c.check_actions()
+    c.unsupported_requirements(domain.requirements, domain.span)
     c.requirement_warnings(domain.requirements)
     return c.warnings
 
@@ -494,12 +510,20 @@ def check_problem(domain: A.Domain, problem: A.Problem) -> list[Warning_]:
         c.check_atom(atom, {}, ":init", objects, "object")
     if problem.goal is not None:
         c.check_formula(problem.goal, {}, ":goal", objects, "object")
-    if problem.metric is not None:
+    if problem.metric is not None and not problem.metric.reward:
         has_costs = ("action-costs" in expand(domain.requirements)
                      or any(_uses_costs(a.effect) for a in domain.actions))
         if not has_costs:
             raise c.error("the metric minimizes (total-cost), but the domain has no action costs",
                           problem.metric.span, "add :action-costs and (increase (total-cost) k) "
                                                "effects to the domain, or remove the metric")
+    if problem.goal_reward is not None:
+        costs = any(_uses_costs(a.effect) for a in domain.actions)
+        c.warn(f"symsg reads PPDDL rewards as costs: the goal reward "
+               f"{format_number(problem.goal_reward)} is not used", c.name_span(problem.span, ":goal-reward"),
+               "the task is to reach the goal; the default objective is " +
+               ("rmin, the least expected reward lost until the goal" if costs else
+                "pmax (no action loses reward)") + " (docs/pddl.md)")
+    c.unsupported_requirements(problem.requirements, problem.span)
     c.requirement_warnings(tuple(domain.requirements) + tuple(problem.requirements))
     return warnings + c.warnings

@@ -212,6 +212,8 @@ def format_problem(problem: A.Problem) -> str:
     parts.append(_section(":init", [_flat(_atom(a)) for a in problem.init]))
     if problem.goal is not None:
         parts.append("  (:goal " + _pretty(formula_sexp(problem.goal), 4) + ")")
+    if problem.goal_reward is not None:
+        parts.append(f"  (:goal-reward {format_number(problem.goal_reward)})")
     if problem.metric is not None:
         parts.append(f"  (:metric {problem.metric.direction} ({problem.metric.function}))")
     if problem.turns is not None:

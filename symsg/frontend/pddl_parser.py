@@ -25,14 +25,14 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from symsg.errors import ParseError, SemanticError, Span, SymsgError, did_you_mean
 from symsg.resources import lark_parser
 from symsg.frontend import pddl_ast as A
-from symsg.frontend.requirements import SUPPORTED
-from symsg.frontend.source import check_parens, normalize, read_source, tokens_from
+from symsg.frontend.requirements import SUPPORTED, UNSUPPORTED
+from symsg.frontend.source import LineIndex, check_parens, normalize, read_source, tokens_from
 from symsg.frontend.turns import TURN_MODELS, TurnsProblem, parse_turns_option, validate_first, validate_model
 
 log = logging.getLogger(__name__)
 
 __all__ = ["parse_domain", "parse_problem", "read_domain", "read_problem", "parse_turns_option",
-           "file_kind"]
+           "file_kind", "parse_task", "read_task"]
 
 #: readable names of the grammar's regular-expression terminals, for "expected ..." lists
 _TERMINAL_NAMES = {
@@ -42,13 +42,16 @@ _TERMINAL_NAMES = {
     "REQUIREMENT": "a requirement (:name)",
     "METRIC_DIRECTION": "'minimize'",
     "$END": "end of file",
+    "NUMERIC_OP": "'increase'",
 }
+#: terminals that only catch refused features: never listed as expected
+_HIDDEN_TERMINALS = {"UNSUPPORTED_SECTION", "COMPARISON", "ANYWORD"}
 
 
 @functools.lru_cache(maxsize=1)
 def _lark() -> Lark:
     """The parser (built once per process, its tables cached on disk: symsg.resources)."""
-    return lark_parser("pddl.lark", ("domain", "problem"))
+    return lark_parser("pddl.lark", ("domain", "problem", "file"))
 
 
 @functools.lru_cache(maxsize=1)
@@ -67,7 +70,8 @@ def _terminal_display() -> dict[str, str]:
 def _describe_expected(names) -> tuple[str, list[str]]:
     """("expected one of: '(', a name, ')'", literal keyword texts) for a set of terminals."""
     display = _terminal_display()
-    shown = sorted({display.get(n, n) for n in names if not n.startswith("__IGNORE")},
+    shown = sorted({display.get(n, n) for n in names
+                    if not n.startswith("__IGNORE") and n not in _HIDDEN_TERMINALS},
                    key=lambda s: (s not in ("'('", "')'"), s != "'('", not s.startswith("'"), s))
     keywords = [s.strip("'") for s in shown if s.startswith("'") and len(s) > 3]
     if len(shown) == 1:
@@ -75,8 +79,67 @@ def _describe_expected(names) -> tuple[str, list[str]]:
     return "expected one of: " + ", ".join(shown), keywords
 
 
+def _open_form(text: str, offset: int) -> tuple[str | None, int | None]:
+    """The head word of the innermost form still open at ``offset`` and that form's '(' offset."""
+    stack: list[int] = []
+    heads: dict[int, str] = {}
+    prev_open: int | None = None
+    for tok in tokens_from(text, 0):
+        if tok.start >= offset:
+            break
+        if tok.kind == "(":
+            stack.append(tok.start)
+            prev_open = tok.start
+            continue
+        if tok.kind == ")":
+            if stack:
+                stack.pop()
+        elif prev_open is not None and prev_open not in heads:
+            heads[prev_open] = tok.text.lower()
+        prev_open = None
+    if not stack:
+        return None, None
+    return heads.get(stack[-1]), stack[-1]
+
+
+#: forms whose body holds conditions or effects, never section or action keywords
+_FORMULA_HEADS = {"and", "or", "not", "imply", "exists", "forall", "when", "probabilistic",
+                  ":precondition", ":effect", ":goal"}
+
+
+def _keywords_of_grammar() -> list[str]:
+    """Every keyword of the grammar (for "did you mean" on a misspelt one)."""
+    out = [t.pattern.value for t in _lark().terminals
+           if t.pattern.type == "str" and t.pattern.value[:1].isalpha() or
+           t.pattern.type == "str" and t.pattern.value.startswith(":")]
+    return sorted(set(out) | {"increase", "decrease", "assign", "scale-up", "scale-down"})
+
+
 def _token_span(path: str, tok: Token) -> Span:
     return Span(path, tok.line, tok.column, tok.end_line, tok.end_column)
+
+
+def _display_name(terminal: str) -> str:
+    return _terminal_display().get(terminal, terminal)
+
+
+def _misspelt_keyword(text: str, open_at: int | None, offset: int):
+    """(token, keyword) when the innermost open form starts with a word close to a keyword
+    that is not a name used as such, e.g. ``(probabilstic 0.5 ...)``; else None."""
+    if open_at is None:
+        return None
+    toks = tokens_from(text, open_at + 1)
+    first = next(toks, None)
+    if first is None or first.kind != "word" or first.start >= offset:
+        return None
+    word = first.text.lower()
+    keywords = _keywords_of_grammar()
+    if word in keywords:
+        return None
+    guess = did_you_mean(word, keywords)
+    if guess is None or guess.startswith(":") != word.startswith(":"):
+        return None
+    return first, guess
 
 
 def _syntax_error(exc: UnexpectedInput, text: str, path: str, start: str) -> ParseError:
@@ -91,16 +154,43 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str, start: str) -> Par
     if isinstance(exc, UnexpectedToken):
         tok = exc.token
         expected, keywords = _describe_expected(exc.expected)
+        if tok.type == "ANYWORD":       # no real terminal matched: show the odd character
+            bad = next((i for i, c in enumerate(tok.value) if not (c.isascii() and (c.isalnum() or c in "-_?:./+=<>*"))), None)
+            if bad is not None:
+                char = tok.value[bad]
+                shown = repr(char) if char.isprintable() and char not in "'\\" else f"U+{ord(char):04X}"
+                return ParseError(f"unexpected character {shown}; {expected}",
+                                  Span(path, tok.line, tok.column + bad, tok.line, tok.column + bad + 1),
+                                  source=text)
         if tok.type == "$END":
             lines = text.splitlines() or [""]
             span = Span(path, len(lines), len(lines[-1]) + 1)
             return ParseError(f"unexpected end of file; {expected}", span, source=text)
-        err = ParseError(f"unexpected '{tok.value}'; {expected}", _token_span(path, tok), source=text)
+        index = LineIndex(text)
+        offset = index.offset(tok.line, tok.column)
+        head, open_at = _open_form(text, offset)
+        names = set(exc.expected)
+        if head in _FORMULA_HEADS:
+            # LALR's merged states may list keywords of an outer form: keep what fits here
+            names = {n for n in names if not _display_name(n).startswith("':")
+                     and (n != "NUMBER" or head == "probabilistic")}
+            expected, keywords = _describe_expected(names or exc.expected)
+        # atoms never hold a number or a '(': a keyword's arguments do
+        word = _misspelt_keyword(text, open_at, offset) if tok.type in ("NUMBER", "LPAR") else None
+        if word is not None:
+            wtok, guess = word
+            return ParseError(f"unknown keyword '{wtok.text}'", index.span(path, wtok.start, wtok.end),
+                              source=text).with_help(f"did you mean '{guess}'?")
+        where = f" in ({head} ...)" if head in _FORMULA_HEADS and not head.startswith(":") else ""
+        err = ParseError(f"unexpected '{tok.value}'{where}; {expected}", _token_span(path, tok),
+                         source=text)
         guess = did_you_mean(str(tok.value).lower(), keywords)
         if guess is not None:
             err.with_help(f"did you mean '{guess}'?")
-        other = {"domain": "problem", "problem": "domain"}[start]
-        if str(tok.value).lower() == other and start in keywords:
+        if tok.value == "-" and head in (":objects", ":types", ":constants", ":parameters", None, ":private"):
+            err.with_help("a typed list names the objects before their type: 'a b - type'")
+        other = {"domain": "problem", "problem": "domain"}.get(start)
+        if other and str(tok.value).lower() == other and start in keywords:
             err.with_help(f"this is a {other} file, but a {start} file was expected here")
         return err
     if isinstance(exc, UnexpectedEOF):  # pragma: no cover - LALR reports $END as a token
@@ -186,7 +276,7 @@ class _Builder(Transformer):
         out = []
         for tok in children:
             name = str(tok)[1:].lower()
-            if name not in SUPPORTED:
+            if name not in SUPPORTED and name not in UNSUPPORTED:
                 guess = did_you_mean(name, SUPPORTED)
                 help = (f"did you mean ':{guess}'?" if guess else
                         "symsg supports " + " ".join(":" + r for r in SUPPORTED))
@@ -203,8 +293,14 @@ class _Builder(Transformer):
     def predicate_decl(self, meta, children):
         return A.PredicateDecl(str(children[0]).lower(), children[1], self._span(meta))
 
+    def private_predicates(self, meta, children):
+        return [c for c in children if isinstance(c, A.PredicateDecl)]
+
     def predicates(self, meta, children):
-        return ("predicates", tuple(children))
+        out: list[A.PredicateDecl] = []
+        for c in children:
+            out.extend(c if isinstance(c, list) else [c])
+        return ("predicates", tuple(out))
 
     def function_type(self, meta, children):
         tok = children[0]
@@ -320,15 +416,93 @@ class _Builder(Transformer):
     def prob_effect(self, meta, children):
         return A.ProbabilisticEffect(tuple(children), self._span(meta))
 
-    def increase_effect(self, meta, children):
-        fn, amount = children
-        return A.IncreaseEffect(str(fn).lower(), _fraction(amount, self.path, self.text),
-                                self._span(meta))
+    # ---------------------------------------------------------------- refused features
+
+    def sexp(self, meta, children):
+        return _Sexp(children, self._span(meta))
+
+    def unsupported_section(self, meta, children):
+        tok = children[0]
+        key = str(tok).lower()
+        what, help = _UNSUPPORTED_SECTIONS[key]
+        raise self._error(SemanticError, f"{what} ({key}) {'is' if key in _SINGULAR else 'are'} "
+                          "not supported", self._tspan(tok), help)
+
+    def gd_preference(self, meta, children):
+        raise self._error(SemanticError, "preferences (preference ...) are not supported",
+                          self._span(meta), "symsg's goals are hard goals; drop the preference "
+                          "or make its condition part of the goal")
+
+    def gd_numeric(self, meta, children):
+        raise self._error(SemanticError, "numeric conditions are not supported",
+                          self._span(meta), "symsg's only numeric fluent is (total-cost), "
+                          "which conditions cannot mention")
+
+    def oneof_effect(self, meta, children):
+        raise self._error(SemanticError, "non-deterministic effects (oneof) are not supported",
+                          self._span(meta), "write a probabilistic effect: (probabilistic p1 e1 ... pk ek)")
+
+    def numeric_effect(self, meta, children):
+        op_tok, args = children[0], children[1:]
+        op = str(op_tok).lower()
+        span = self._span(meta)
+        fn = args[0].words() if args and isinstance(args[0], _Sexp) else None
+        amount = None
+        if len(args) == 2 and isinstance(args[1], Token):
+            try:
+                amount = Fraction(str(args[1]))
+            except (ValueError, ZeroDivisionError):
+                amount = None
+        help = ("symsg's only numeric effects are (increase (total-cost) k) and PPDDL's "
+                "(decrease (reward) k)")
+        if not fn:
+            raise self._error(SemanticError, f"numeric effects ({op} ...) are not supported", span, help)
+        name = fn[0].lower()
+        simple = len(fn) == 1 and amount is not None
+        # (increase (f) k) of another f parses; the checks refuse it with its position
+        if name not in ("total-cost", "reward") and not (op == "increase" and simple):
+            raise self._error(SemanticError, f"numeric fluents ({name}) are not supported", span, help)
+        if op not in ("increase", "decrease") or len(fn) != 1:
+            raise self._error(SemanticError, f"numeric effects ({op} ...) are not supported", span, help)
+        if amount is None:
+            raise self._error(SemanticError, f"the amount of ({op} ({name}) ...) must be a number",
+                              args[-1].span if args and isinstance(args[-1], _Sexp) else span,
+                              "numeric expressions and fluents are not supported")
+        if name == "reward":
+            # PPDDL (IPPC): a reward lost is a cost paid; a reward gained is no cost
+            if op == "increase":
+                amount = -amount
+            if amount < 0:
+                raise self._error(SemanticError, "a reward gained by an action is not supported",
+                                  span, "symsg reads PPDDL rewards as costs: (decrease (reward) k) "
+                                        "with k >= 0 is a cost k")
+            return A.IncreaseEffect("total-cost", amount, span, written="reward")
+        if op == "decrease":
+            raise self._error(SemanticError, "(decrease (total-cost) ...) lowers the cost", span,
+                              "action costs must be non-negative: use (increase (total-cost) k)")
+        return A.IncreaseEffect(name, amount, span)    # the checks refuse other functions
+
+    def timed_init(self, meta, children):
+        name = str(children[0]).lower()
+        if name == "at":
+            raise self._error(SemanticError, "timed initial literals (at t ...) are not supported",
+                              self._span(meta), "symsg has no time; remove the literal")
+        raise self._error(ParseError, f"unexpected number '{children[1]}'", self._tspan(children[1]),
+                          "the arguments of an initial atom are object names")
 
     # ---------------------------------------------------------------- problem
 
+    def private_objects(self, meta, children):
+        return ("private", children[1])
+
     def objects(self, meta, children):
-        return ("objects", children[0])
+        out: list[A.TypedName] = []
+        for c in children:
+            out.extend(c[1] if isinstance(c, tuple) and c and c[0] == "private" else c)
+        return ("objects", tuple(out))
+
+    def goal_reward(self, meta, children):
+        return ("goal_reward", _fraction(children[0], self.path, self.text), meta)
 
     def ground_atom(self, meta, children):
         return A.Atom(str(children[0]).lower(),
@@ -337,12 +511,12 @@ class _Builder(Transformer):
 
     def numeric_init(self, meta, children):
         fn, value = children[0], children[-1]
-        if str(fn).lower() != "total-cost" or len(children) != 2:
+        if str(fn).lower() not in ("total-cost", "reward") or len(children) != 2:
             raise self._error(SemanticError, "numeric fluents other than (total-cost) are not supported",
                               self._span(meta), "symsg's only numeric function is (total-cost)")
         if _fraction(value, self.path, self.text) != 0:
-            raise self._error(SemanticError, "(total-cost) must start at 0", self._tspan(value),
-                              "write (= (total-cost) 0) or leave it out")
+            raise self._error(SemanticError, f"({str(fn).lower()}) must start at 0", self._tspan(value),
+                              f"write (= ({str(fn).lower()}) 0) or leave it out")
         return None
 
     def init(self, meta, children):
@@ -352,8 +526,16 @@ class _Builder(Transformer):
         return ("goal", children[0], meta)
 
     def metric(self, meta, children):
-        direction, fn = children
-        return ("metric", A.Metric(str(direction).lower(), str(fn).lower(), self._span(meta)), meta)
+        direction, expr = children
+        words = expr.words()
+        if words is None or len(words) != 1:
+            raise self._error(SemanticError, "metric expressions are not supported", expr.span,
+                              "symsg supports (:metric minimize (total-cost)) and PPDDL's "
+                              "(:metric maximize (reward))")
+        d, fn = str(direction).lower(), words[0].lower()
+        if d == "maximize" and fn == "reward":       # PPDDL: rewards are read as costs
+            return ("metric", A.Metric("minimize", "total-cost", self._span(meta), reward=True), meta)
+        return ("metric", A.Metric(d, fn, self._span(meta)), meta)
 
     def turn_bare(self, meta, children):
         return (children[0], [], False)
@@ -415,7 +597,40 @@ class _Builder(Transformer):
                 single[key] = item[1]
         return A.Problem(name, domain_name, tuple(requirements), tuple(objects), tuple(init),
                          single.get("goal"), single.get("metric"), single.get("turns"),
-                         self._span(meta), self.path, self.text)
+                         self._span(meta), self.path, self.text, single.get("goal_reward"))
+
+    def file(self, meta, children):
+        return list(children)
+
+
+class _Sexp:
+    """The body of a refused or generic form: its words and sub-forms, and its span."""
+
+    def __init__(self, items, span: Span | None):
+        self.items = list(items)
+        self.span = span
+
+    def words(self) -> list[str] | None:
+        """The words, if every item is a word (``(total-cost)`` -> ``["total-cost"]``)."""
+        if all(isinstance(i, Token) for i in self.items):
+            return [str(i) for i in self.items]
+        return None
+
+
+#: the sections symsg refuses by name: keyword -> (what it is, help)
+_UNSUPPORTED_SECTIONS = {
+    ":derived": ("derived predicates", "compile them away, e.g. into action preconditions"),
+    ":durative-action": ("durative actions", "symsg's actions are instantaneous: write an "
+                         "(:action ...) with :precondition and :effect"),
+    ":constraints": ("state trajectory constraints", "write them as an LTLf task instead"),
+    ":axiom": ("axioms", "compile them away, e.g. into action preconditions"),
+    ":process": ("PDDL+ processes", "symsg has no continuous time"),
+    ":event": ("PDDL+ events", "symsg has no continuous time"),
+    ":timeless": ("timeless facts", "put them into the problem's :init"),
+    ":length": ("the plan length hint", "remove it; symsg's horizon is unbounded"),
+    ":situation": ("initial situations", "write the initial state in :init"),
+}
+_SINGULAR = {":length"}
 
 
 def _implicit_types(types: list[A.TypeDecl], refs: set[str]) -> tuple[A.TypeDecl, ...]:
@@ -487,6 +702,52 @@ def parse_problem(text: str, path: str = "<string>", *, check: bool = True) -> A
     log.info("parsed problem %s from %s: %d objects, %d init atoms in %.3f s", problem.name, path,
              len(problem.objects), len(problem.init), time.perf_counter() - t0)
     return problem
+
+
+def _defines(text: str) -> int:
+    """How many top-level ``(define`` forms the (normalised) text has."""
+    depth, n, prev = 0, 0, None
+    for tok in tokens_from(text, 0):
+        if tok.kind == "(":
+            depth += 1
+        elif tok.kind == ")":
+            depth -= 1
+        elif depth == 1 and prev == "(" and tok.text.lower() == "define":
+            n += 1
+        prev = tok.kind
+    return n
+
+
+def parse_task(text: str, path: str = "<string>") -> tuple[A.Problem, A.Domain | None]:
+    """A problem file, or one file holding a domain and its problem (IPPC 2008's shape).
+
+    Returns the problem and the domain defined in the same file (None if there is none).
+    A file with several problems or several domains is an error; a file with only a domain
+    gets the problem parser's "this is a domain file" message.
+    """
+    from symsg.frontend.pddl_check import check_domain, check_problem_alone
+
+    norm = normalize(text)
+    if _defines(norm) <= 1:
+        return parse_problem(text, path), None
+    parts = _parse(text, path, "file")
+    domains = [x for x in parts if isinstance(x, A.Domain)]
+    problems = [x for x in parts if isinstance(x, A.Problem)]
+    for kind, found in (("problem", problems), ("domain", domains)):
+        if len(found) > 1:
+            names = ", ".join(f"'{x.name}'" for x in found)
+            raise ParseError(f"this file holds {len(found)} {kind}s ({names}); symsg reads one "
+                             f"{kind} per file", found[1].span, source=norm).with_help(
+                f"put each {kind} into a file of its own")
+    domain = domains[0] if domains else None
+    for w in (check_domain(domain) if domain else []) + check_problem_alone(problems[0]):
+        log.warning("%s", w.render())
+    return problems[0], domain
+
+
+def read_task(path: str) -> tuple[A.Problem, A.Domain | None]:
+    """:func:`parse_task` of a file (a problem file, or a domain and its problem in one)."""
+    return parse_task(read_source(path), path)
 
 
 def read_domain(path: str) -> A.Domain:

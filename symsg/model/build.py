@@ -151,8 +151,11 @@ def build_game(domain: ast.Domain, problem: ast.Problem, spec=None,
     lap("task")
 
     metric = problem.metric
+    # PPDDL's (:metric maximize (reward)) is read as minimize (total-cost) when some action
+    # loses reward, else the task is only to reach the goal (docs/pddl.md)
     default_objective = ("rmin" if metric is not None and metric.direction == "minimize"
-                         and metric.function == "total-cost" else None)
+                         and metric.function == "total-cost"
+                         and (not metric.reward or any(a.cost for a in base)) else None)
     per_schema: dict[str, int] = {}
     per_player = {p: 0 for p in PLAYERS}
     for a in base:
