@@ -41,18 +41,21 @@ def test_every_operator_and_its_alternative_spelling(text, expected):
 
 
 @pytest.mark.parametrize("text, expected", [
-    # unary binds tighter than U; U tighter than &; & tighter than |; | than ->; -> than <->
+    # unary binds tighter than R; R than U; U tighter than &; & than |; | than ->; -> than <->
     ("!a U b", LUntil(LNot(a), b)),
     ("F a U b", LUntil(LEventually(a), b)),
     ("a U b & c", LAnd((LUntil(a, b), c))),
     ("a & b | c", LOr((LAnd((a, b)), c))),
     ("a | b -> c", LImplies(LOr((a, b)), c)),
     ("a -> b <-> c", LEquiv(LImplies(a, b), c)),
-    # -> and U are right-associative, <-> left-associative
-    ("a -> b -> c", LImplies(a, LImplies(b, c))),
+    # as LTLf2DFA: -> left-associative, U and R right-associative, R tighter than U,
+    # a chain of <-> says "all equal"
+    ("a -> b -> c", LImplies(LImplies(a, b), c)),
     ("a U b U c", LUntil(a, LUntil(b, c))),
-    ("a R b U c", LRelease(a, LUntil(b, c))),
-    ("a <-> b <-> c", LEquiv(LEquiv(a, b), c)),
+    ("a R b U c", LUntil(LRelease(a, b), c)),
+    ("a U b R c", LUntil(a, LRelease(b, c))),
+    ("a R b R c", LRelease(a, LRelease(b, c))),
+    ("a <-> b <-> c", LOr((LAnd((a, b, c)), LAnd((LNot(a), LNot(b), LNot(c)))))),
     ("X X a", LNext(LNext(a))),
     ("(a | b) & c", LAnd((LOr((a, b)), c))),
 ])
@@ -169,3 +172,45 @@ def test_printer_round_trip(f):
     assert parse_ltlf(to_text(s)) == s
     # the printer parenthesises nested junctions, so unsimplified formulas survive too
     assert parse_ltlf(to_text(f)) == f
+
+
+@pytest.mark.parametrize("text, meaning", [
+    # LTLf2DFA's readings of unparenthesised chains, on one-letter traces
+    ("a -> b -> c", lambda a, b, c: (not ((not a) or b)) or c),
+    ("a <-> b <-> c", lambda a, b, c: a == b == c),
+])
+def test_chains_mean_what_ltlf2dfa_means(text, meaning):
+    import itertools
+
+    from symsg.logic.ltlf_ast import eval_prop
+
+    f = parse_ltlf(text)
+    for bits in itertools.product((False, True), repeat=3):
+        letter = {n for n, bit in zip("abc", bits) if bit}
+        assert eval_prop(f, letter) == meaning(*bits), (text, letter)
+
+
+@pytest.mark.parametrize("text, op", [
+    ("(Y a)", "'Y' (yesterday)"), ("!(a S b)", "'S' (since)"), ("a S b", "'S' (since)"),
+    ("O(a)", "'O' (once)"), ("H a", "'H' (historically)"), ("WY a", "'WY' (weak yesterday)"),
+    ("G(a M b)", "'M' (strong release)"), ("(Y a) & b", "'Y' (yesterday)"),
+])
+def test_past_and_spot_operators_are_refused_never_atoms(text, op):
+    with pytest.raises(ParseError) as exc:
+        parse_ltlf(text)
+    assert exc.value.message.startswith("unsupported operator") and op in exc.value.message
+    assert text[exc.value.span.col - 1:].startswith(op.split("'")[1])
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("tt", LTrue()), ("ff", LFalse()), ("tt & !ff", LAnd((LTrue(), LNot(LFalse())))),
+    ("(TRUE)", LTrue()), ("F(Goal)", LEventually(LAtom("goal"))), ("ttx", LAtom("ttx")),
+])
+def test_lydia_constants_and_case_insensitive_parenthesised_names(text, expected):
+    assert parse_ltlf(text) == expected
+
+
+def test_an_operator_glued_to_a_word_is_refused():
+    with pytest.raises(ParseError, match="'Goal' reads as the operator 'G' before the atom 'oal'"):
+        parse_ltlf("F Goal")
+    assert parse_ltlf("Fa") == LEventually(a)

@@ -28,7 +28,7 @@ from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEquiv, LEventu
 
 #: identifiers usable as bare atoms (as in LTLf2DFA: lower case, digits, underscore)
 IDENTIFIER = re.compile(r"[a-z_][a-z0-9_]*\Z")
-KEYWORDS = frozenset({"true", "false", "last", "X", "WX", "F", "G", "U", "R", "W"})
+KEYWORDS = frozenset({"true", "false", "tt", "ff", "last", "X", "WX", "F", "G", "U", "R", "W"})
 OPERATOR_KEYWORDS = frozenset({"X", "WX", "F", "G", "U", "R", "W"})
 
 _READABLE = {
@@ -47,7 +47,7 @@ _BINARY = frozenset({"AND", "OR", "IMPLIES", "EQUIV", "UNTIL", "RELEASE", "WEAKU
 #: words people write for operators, and the operator they meant
 _WORD_OPERATORS = {"and": "&", "or": "|", "not": "!", "implies": "->", "iff": "<->",
                    "until": "U", "release": "R", "next": "X", "eventually": "F",
-                   "always": "G", "globally": "G", "finally": "F", "tt": "true", "ff": "false"}
+                   "always": "G", "globally": "G", "finally": "F"}
 _UNICODE_OPERATORS = {"\u2227": "&", "\u2228": "|", "\u00ac": "!", "\u2192": "->",
                       "\u2194": "<->", "\u21d2": "->", "\u21d4": "<->", "\u25c7": "F",
                       "\u25a1": "G", "\u22a4": "true", "\u22a5": "false"}
@@ -102,18 +102,48 @@ class _ToAst(Transformer):
         name, _define, body = children
         return RawDefinition(str(name), self._tok_span(name), body)
 
+    def _join(self, f: Formula, g: Formula) -> Span:
+        return Span(self.path, f.span.line, f.span.col, g.span.end_line, g.span.end_col)
+
     @v_args(meta=True)
     def equivalence(self, meta, children):
+        # LTLf2DFA reads a chain f1 <-> f2 <-> ... <-> fn as "all are equal"
+        args = [c for c in children if not isinstance(c, Token)]
+        if len(args) == 2:
+            return LEquiv(args[0], args[1], span=self._span(meta))
+        span = self._span(meta)
+        return LOr((LAnd(tuple(args), span=span),
+                    LAnd(tuple(LNot(a, span=a.span) for a in args), span=span)), span=span)
+
+    @v_args(meta=True)
+    def implication(self, meta, children):
+        # left-associative, as LTLf2DFA: a -> b -> c is (a -> b) -> c
         args = [c for c in children if not isinstance(c, Token)]
         f = args[0]
         for g in args[1:]:
-            f = LEquiv(f, g, span=Span(self.path, f.span.line, f.span.col, g.span.end_line,
-                                       g.span.end_col))
+            f = LImplies(f, g, span=self._join(f, g))
         return f
 
+    def _glued(self, op: Token, arg: Formula) -> None:
+        """Refuse an operator glued to a word, as in ``Goal`` (read: ``G oal``)."""
+        sp = arg.span
+        if (isinstance(arg, LAtom) and not arg.name.startswith("(") and len(arg.name) > 1
+                and sp is not None and sp.line == op.end_line and sp.col == op.end_column
+                and self.source.splitlines()[sp.line - 1][sp.col - 1:sp.col].isalpha()):
+            word = str(op) + arg.name
+            raise ParseError(f"'{word}' reads as the operator '{op}' before the atom '{arg.name}'",
+                             Span(self.path, op.line, op.column, sp.end_line, sp.end_col),
+                             source=self.source, notes=[Note("help", (
+                                 f"write '{op} {arg.name}' with a space; atom names are lower "
+                                 f"case ('{word.lower()}')"))])
+
     @v_args(meta=True)
-    def implies(self, meta, children):
-        return LImplies(children[0], children[2], span=self._span(meta))
+    def unsupported_unary(self, meta, children):
+        raise _unsupported(children[0], self.path, self.source)
+
+    @v_args(meta=True)
+    def unsupported_binary(self, meta, children):
+        raise _unsupported(children[1], self.path, self.source)
 
     @v_args(meta=True)
     def disjunction(self, meta, children):
@@ -141,18 +171,22 @@ class _ToAst(Transformer):
 
     @v_args(meta=True)
     def next(self, meta, children):
+        self._glued(children[0], children[1])
         return LNext(children[1], span=self._span(meta))
 
     @v_args(meta=True)
     def weak_next(self, meta, children):
+        self._glued(children[0], children[1])
         return LWeakNext(children[1], span=self._span(meta))
 
     @v_args(meta=True)
     def eventually(self, meta, children):
+        self._glued(children[0], children[1])
         return LEventually(children[1], span=self._span(meta))
 
     @v_args(meta=True)
     def always(self, meta, children):
+        self._glued(children[0], children[1])
         return LAlways(children[1], span=self._span(meta))
 
     @v_args(meta=True)
@@ -187,7 +221,8 @@ class _ToAst(Transformer):
         span = self._span(meta)
         words = text[1:-1].split()
         if len(words) == 1:
-            word = words[0]
+            # names are case-insensitive, as in PDDL: "(Goal)" is the atom goal
+            word = words[0] if not IDENTIFIER.match(words[0].lower()) else words[0].lower()
             # "(a)" is the parenthesised atom a (LTLf2DFA's reading), not a 0-ary PDDL atom.
             if word == "true":
                 return LTrue(span=span)
@@ -200,6 +235,24 @@ class _ToAst(Transformer):
         return LAtom("(" + " ".join(w.lower() for w in words) + ")", span=span)
 
 
+#: operators of past-time LTLf (PLTLf/PPLTL) and Spot that symsg refuses, and their names
+_UNSUPPORTED_OPERATORS = {
+    "Y": "past-time operator 'Y' (yesterday)", "WY": "past-time operator 'WY' (weak yesterday)",
+    "Z": "past-time operator 'Z' (weak yesterday)", "S": "past-time operator 'S' (since)",
+    "O": "past-time operator 'O' (once)", "H": "past-time operator 'H' (historically)",
+    "M": "Spot's operator 'M' (strong release)", "V": "Spot's operator 'V' (release)",
+}
+
+
+def _unsupported(tok: Token, path: str, source: str) -> ParseError:
+    op = str(tok)
+    help = ("symsg's LTLf is future-time only (X WX F G U R W last)" if op not in "MV" else
+            "write 'f R g' for release; 'f M g' is '(f R g) & F f'")
+    return ParseError(f"unsupported operator: {_UNSUPPORTED_OPERATORS[op]}",
+                      Span(path, tok.line, tok.column, tok.end_line, tok.end_column), source=source,
+                      notes=[Note("help", help)])
+
+
 def _describe_token(tok: Token) -> str:
     if tok.type == "$END":
         return "end of input"
@@ -208,7 +261,7 @@ def _describe_token(tok: Token) -> str:
 
 def _expected_text(expected: set[str]) -> str:
     items: list[str] = []
-    rest = set(expected)
+    rest = set(expected) - {"PAST_UNARY", "PAST_BINARY", "SPOT_BINARY"}
     if _FORMULA_START <= rest:
         items.append("a formula")
         rest -= _FORMULA_START | _CONSTANTS

@@ -13,7 +13,7 @@ from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEquiv, LEventu
                                   LWeakNext, LWeakUntil)
 
 # Precedence levels, loosest first (grammar/ltlf.lark).
-_EQUIV, _IMPLIES, _OR, _AND, _BINARY, _UNARY, _ATOM = range(1, 8)
+_EQUIV, _IMPLIES, _OR, _AND, _UNTIL, _RELEASE, _UNARY, _ATOM = range(1, 9)
 
 _UNARY_OPS = {LNot: "!", LNext: "X ", LWeakNext: "WX ", LEventually: "F ", LAlways: "G "}
 _BINARY_OPS = {LUntil: " U ", LRelease: " R ", LWeakUntil: " W "}
@@ -28,8 +28,10 @@ def _level(f: Formula) -> int:
         return _OR if len(f.args) > 1 else _level(f.args[0]) if f.args else _ATOM
     if isinstance(f, LAnd):
         return _AND if len(f.args) > 1 else _level(f.args[0]) if f.args else _ATOM
-    if isinstance(f, (LUntil, LRelease, LWeakUntil)):
-        return _BINARY
+    if isinstance(f, (LUntil, LWeakUntil)):
+        return _UNTIL
+    if isinstance(f, LRelease):
+        return _RELEASE
     if isinstance(f, tuple(_UNARY_OPS)):
         return _UNARY
     return _ATOM
@@ -61,13 +63,14 @@ def to_text(f: Formula) -> str:
     if isinstance(f, tuple(_UNARY_OPS)):
         op = _UNARY_OPS[type(f)]
         return op + _wrap(f.arg, _level(f.arg) < _UNARY)
-    if isinstance(f, tuple(_BINARY_OPS)):  # right-associative
-        return (_wrap(f.left, _level(f.left) <= _BINARY) + _BINARY_OPS[type(f)]
-                + _wrap(f.right, _level(f.right) < _BINARY))
-    if isinstance(f, LImplies):  # right-associative
-        return (_wrap(f.left, _level(f.left) <= _IMPLIES) + " -> "
-                + _wrap(f.right, _level(f.right) < _IMPLIES))
-    if isinstance(f, LEquiv):  # left-associative
-        return (_wrap(f.left, _level(f.left) < _EQUIV) + " <-> "
+    if isinstance(f, tuple(_BINARY_OPS)):  # right-associative; R binds tighter than U, W
+        level = _level(f)
+        return (_wrap(f.left, _level(f.left) <= level) + _BINARY_OPS[type(f)]
+                + _wrap(f.right, _level(f.right) < level))
+    if isinstance(f, LImplies):  # left-associative
+        return (_wrap(f.left, _level(f.left) < _IMPLIES) + " -> "
+                + _wrap(f.right, _level(f.right) <= _IMPLIES))
+    if isinstance(f, LEquiv):  # a chain a <-> b <-> c would mean "all equal": never print one
+        return (_wrap(f.left, _level(f.left) <= _EQUIV) + " <-> "
                 + _wrap(f.right, _level(f.right) <= _EQUIV))
     raise TypeError(f"to_text: not a formula: {f!r}")
