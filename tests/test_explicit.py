@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 
 from symsg import explicit
-from symsg.errors import ModelError, TimeLimit
+from symsg.errors import TimeLimit
 from symsg.explicit.qualitative import GraphIndex, prob0, prob1
 from symsg.model import ir
 
@@ -208,13 +208,14 @@ def test_deadlock_counts_and_value():
     assert explicit.solve(game).value == 1.0
 
 
-def test_radix_overflow_is_a_model_error():
+def test_radix_overflow_interns_the_states():
+    """2^65 codes, one state (a deadlock) that satisfies F true: solved, not refused."""
     big = tuple(ir.Variable(f"v{i}", tuple(str(k) for k in range(1 << 16)), "group")
                 for i in range(4))
     turn = ir.Variable("turn", ("robot", "human"), "turn")
-    game = ir.Game((turn,) + big, (0,) * 5, 0, (), ir.Automaton.eventually(ir.TRUE))
-    with pytest.raises(ModelError):
-        explicit.solve(game)
+    game = ir.Game((turn,) + big, (0, 7, 65535, 0, 3), 0, (), ir.Automaton.eventually(ir.TRUE))
+    res = explicit.solve(game)
+    assert res.value == 1.0 and res.stats["states"] == 1
 
 
 def test_timeout_raises_time_limit():

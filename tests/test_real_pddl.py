@@ -367,3 +367,26 @@ def test_expected_lists_fit_the_form_they_are_in():
     with pytest.raises(InputError) as exc:
         parse_problem("(define (problem p) (:domain d) (:objects - board a) (:init) (:goal (p)))")
     assert "a typed list names the objects before their type" in exc.value.render()
+
+
+# ---------------------------------------------------------------- checker cost
+
+def test_the_line_index_is_built_once_per_file(monkeypatch):
+    """The checks look up thousands of positions; each must not rebuild the index."""
+    from symsg.frontend import source
+
+    built = []
+    real = source.LineIndex.__init__
+
+    def counting(self, text):
+        built.append(len(text))
+        real(self, text)
+
+    monkeypatch.setattr(source.LineIndex, "__init__", counting)
+    source.line_index.cache_clear()
+    actions = "\n".join(f"  (:action a{i} :parameters (?x - t) :precondition (and (p ?x) (q ?x))"
+                        f" :effect (and (not (p ?x)) (q ?x)))" for i in range(300))
+    text = f"(define (domain big) (:requirements :typing) (:types t) (:predicates (p ?x - t) (q ?x - t))\n{actions})"
+    d = parse_domain(text)
+    assert len(d.actions) == 300
+    assert len(built) <= 2

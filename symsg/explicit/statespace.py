@@ -1,7 +1,9 @@
 """Explicit state space: the reachable game and its product with the task's DFA, as numpy CSR.
 
 States of the IR are encoded in mixed radix (one digit per variable) as int64
-codes. Breadth-first search proceeds by frontiers: for every ground action
+codes; when the product of the variable domains does not fit in 64 bits, states are
+interned instead (numbered as found, :class:`_Interner`), whatever their number of
+variables. Breadth-first search proceeds by frontiers: for every ground action
 its guard is evaluated on the whole frontier at once (IR expressions are
 compiled once into numpy evaluators), its outcomes are applied as vectorised
 code deltas (IR rule: the first assignment whose pre-state condition holds
@@ -17,6 +19,7 @@ state's label, s0 included), which is what the solvers work on.
 
 from __future__ import annotations
 
+import functools
 import logging
 import time
 from dataclasses import dataclass, field
@@ -72,8 +75,8 @@ def _is_true(expr: Expr) -> bool:
     return isinstance(expr, And) and not expr.args
 
 
-def compile_outcome(assigns, strides: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """``f(cols) -> int64 code delta`` of one outcome (first matching assignment per variable)."""
+def _outcome_plans(assigns) -> list[tuple[int, int | None, list[tuple[int, Evaluator]]]]:
+    """Per assigned variable: (var, unconditional value or None, [(value, condition)])."""
     per_var: dict[int, list[tuple[int, Expr]]] = {}
     for asg in assigns:
         lst = per_var.setdefault(asg.var, [])
@@ -84,19 +87,43 @@ def compile_outcome(assigns, strides: np.ndarray) -> Callable[[np.ndarray], np.n
     for var, lst in per_var.items():
         default_const = lst[-1][0] if _is_true(lst[-1][1]) else None
         conds = lst[:-1] if default_const is not None else lst
-        plans.append((var, int(strides[var]), default_const,
-                      [(value, compile_expr(cond)) for value, cond in conds]))
+        plans.append((var, default_const, [(value, compile_expr(cond)) for value, cond in conds]))
+    return plans
+
+
+def _new_values(plan, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(old, new) int64 values of the plan's variable over the states ``cols``."""
+    var, default_const, conds = plan
+    old = cols[var].astype(np.int64)
+    new = np.full_like(old, default_const) if default_const is not None else old.copy()
+    for value, cond in reversed(conds):
+        new = np.where(cond(cols), value, new)
+    return old, new
+
+
+def compile_outcome(assigns, strides: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """``f(cols) -> int64 code delta`` of one outcome (first matching assignment per variable)."""
+    plans = [(plan, int(strides[plan[0]])) for plan in _outcome_plans(assigns)]
 
     def delta(cols: np.ndarray) -> np.ndarray:
         out = np.zeros(cols.shape[1], dtype=np.int64)
-        for var, stride, default_const, conds in plans:
-            old = cols[var].astype(np.int64)
-            new = np.full_like(old, default_const) if default_const is not None else old.copy()
-            for value, cond in reversed(conds):
-                new = np.where(cond(cols), value, new)
+        for plan, stride in plans:
+            old, new = _new_values(plan, cols)
             out += (new - old) * stride
         return out
     return delta
+
+
+def compile_update(assigns) -> Callable[[np.ndarray], np.ndarray]:
+    """``f(cols) -> cols'``: the successor values of one outcome (a new array)."""
+    plans = _outcome_plans(assigns)
+
+    def update(cols: np.ndarray) -> np.ndarray:
+        out = cols.copy()
+        for plan in plans:
+            out[plan[0]] = _new_values(plan, cols)[1]
+        return out
+    return update
 
 
 # ---------------------------------------------------------------- the game graph
@@ -117,6 +144,10 @@ class GameGraph:
     prob: np.ndarray           # float64 [T]
     num_deadlocks: int
     time_s: dict = field(default_factory=dict)
+    #: with interned states (see :class:`_Interner`): the values ``(num_vars, N)`` of every
+    #: state, whose code is then its index; None for mixed-radix codes
+    table: np.ndarray | None = None
+    interner: "_Interner | None" = None
 
     @property
     def num_states(self) -> int:
@@ -132,12 +163,16 @@ class GameGraph:
 
     def decode(self, codes: np.ndarray) -> np.ndarray:
         """Value matrix ``(num_vars, n)`` of the given codes."""
+        if self.table is not None:
+            return self.table[:, np.asarray(codes, dtype=np.int64)]
         return decode(np.asarray(codes, dtype=np.int64), self.radix, self.strides)
 
     def state(self, index: int) -> tuple[int, ...]:
         return tuple(int(v) for v in self.decode(self.codes[index:index + 1])[:, 0])
 
     def encode(self, state) -> int:
+        if self.interner is not None:
+            return self.interner.find(state)
         return int(np.dot(np.asarray(state, dtype=np.int64), self.strides))
 
     def index_of(self, state) -> int | None:
@@ -166,8 +201,9 @@ class GameGraph:
         return costs[self.choice_action]          # index -1 picks the trailing 0.0
 
     def nbytes(self) -> int:
+        table = () if self.table is None else (self.table,)
         return sum(a.nbytes for a in (self.codes, self.owner, self.row_start, self.choice_action,
-                                      self.choice_start, self.succ, self.prob))
+                                      self.choice_start, self.succ, self.prob) + table)
 
 
 def decode(codes: np.ndarray, radix: np.ndarray, strides: np.ndarray) -> np.ndarray:
@@ -178,7 +214,12 @@ def decode(codes: np.ndarray, radix: np.ndarray, strides: np.ndarray) -> np.ndar
     return cols
 
 
-def _strides(game: Game) -> tuple[np.ndarray, np.ndarray, int]:
+def _strides(game: Game) -> tuple[np.ndarray, np.ndarray | None, int]:
+    """Radix and strides of the mixed-radix codes, and the size of the code space.
+
+    Strides are None when the product of the variable domains reaches 2^63: the states are
+    then interned (:class:`_Interner`) instead.
+    """
     radix = np.array([v.size for v in game.variables], dtype=np.int64)
     if (radix < 1).any():
         raise ModelError("a state variable has an empty domain")
@@ -188,10 +229,71 @@ def _strides(game: Game) -> tuple[np.ndarray, np.ndarray, int]:
         strides[i] = total
         total *= int(radix[i])
         if total >= 2**63:
-            raise ModelError(
-                f"the explicit engine encodes states in 64 bits, but the product of the "
-                f"{len(radix)} variable domains exceeds 2^63; use the symbolic engine")
+            return radix, None, total
     return radix, strides, total
+
+
+class _Interner:
+    """States numbered in order of discovery, for games whose mixed-radix codes would not
+    fit in 64 bits (many variables, few reachable states: IPC airport has 65 boolean
+    variables and 15 states). A dictionary maps each state's bytes to its number; only the
+    distinct rows of a batch are looked up, so there is one Python object per state.
+    """
+
+    def __init__(self, num_vars: int, dtype):
+        self.ids: dict[bytes, int] = {}
+        self.dtype = dtype
+        self.blocks: list[np.ndarray] = []
+        self.num_vars = num_vars
+
+    @property
+    def count(self) -> int:
+        return len(self.ids)
+
+    def add(self, cols: np.ndarray) -> np.ndarray:
+        """The numbers of the states ``cols`` (num_vars, m), new ones numbered in row order."""
+        rows = np.ascontiguousarray(cols.T, dtype=self.dtype)
+        if not len(rows):
+            return np.zeros(0, dtype=np.int64)
+        uniq, first, inverse = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+        out = np.empty(len(uniq), dtype=np.int64)
+        fresh = []
+        for u in np.argsort(first, kind="stable"):   # first appearance order
+            key = uniq[u].tobytes()
+            i = self.ids.get(key)
+            if i is None:
+                i = self.ids[key] = len(self.ids)
+                fresh.append(u)
+            out[u] = i
+        if fresh:
+            self.blocks.append(uniq[np.array(fresh)].T.copy())
+        return out[np.asarray(inverse).ravel()]
+
+    def find(self, state) -> int:
+        """The number of ``state`` (value indices), or -1 if it was never added."""
+        key = np.asarray(state, dtype=self.dtype).tobytes()
+        return self.ids.get(key, -1)
+
+    def columns(self, ids: np.ndarray) -> np.ndarray:
+        return self.table()[:, ids]
+
+    def table(self) -> np.ndarray:
+        if len(self.blocks) > 1:
+            self.blocks = [np.concatenate(self.blocks, axis=1)]
+        return self.blocks[0] if self.blocks else np.zeros((self.num_vars, 0), dtype=self.dtype)
+
+
+def _coded_outcome(strides: np.ndarray, assigns) -> Callable[[np.ndarray], np.ndarray]:
+    return compile_outcome(assigns, strides)
+
+
+def _interned_outcomes(interner: _Interner, assigns) -> Callable[[np.ndarray], np.ndarray]:
+    """An outcome as :func:`expand` wants it: successor number minus source number."""
+    update = compile_update(assigns)
+
+    def delta(cols: np.ndarray) -> np.ndarray:
+        return interner.add(update(cols)) - interner.add(cols)
+    return delta
 
 
 class _Visited:
@@ -324,12 +426,23 @@ def build_game_graph(game: Game, *, deadline: float | None = None,
     actions = game.actions
     num_actions = len(actions)
     guards = [compile_expr(a.guard) for a in actions]
-    outcomes = [([compile_outcome(o.assigns, strides) for o in a.outcomes],
+    interner = None
+    if strides is None:
+        interner = _Interner(len(radix), np.int16 if radix.max() < 2**15 else np.int32)
+        log.info("explicit engine: %d variables, code space 2^%.0f: states are interned",
+                 len(radix), np.log2(float(space)))
+        outcome = functools.partial(_interned_outcomes, interner)
+    else:
+        outcome = functools.partial(_coded_outcome, strides)
+    outcomes = [([outcome(o.assigns) for o in a.outcomes],
                  np.array([o.prob for o in a.outcomes], dtype=np.float64)) for a in actions]
     turn = game.turn_var
 
-    visited = _Visited(space)
-    frontier = visited.add_new(np.array([int(np.dot(game.initial, strides))], dtype=np.int64))
+    if interner is None:
+        visited = _Visited(space)
+        frontier = visited.add_new(np.array([int(np.dot(game.initial, strides))], dtype=np.int64))
+    else:
+        frontier = interner.add(np.array(game.initial, dtype=np.int64)[:, None])
     layers_codes: list[np.ndarray] = []
     ch_src: list[np.ndarray] = []
     ch_act: list[np.ndarray] = []
@@ -341,8 +454,9 @@ def build_game_graph(game: Game, *, deadline: float | None = None,
     deadlocks = 0
     nbytes = 0
     while len(frontier):
-        cols = decode(frontier, radix, strides)
+        cols = decode(frontier, radix, strides) if interner is None else interner.columns(frontier)
         n = len(frontier)
+        known = interner.count if interner is not None else 0
         exp = expand(frontier, cols, turn, actions, guards, outcomes)
         deadlocks += exp.deadlocks
         succ_codes, prob = exp.succ, exp.prob
@@ -356,9 +470,17 @@ def build_game_graph(game: Game, *, deadline: float | None = None,
         layers_codes.append(frontier)
         offset += n
         nbytes += succ_codes.nbytes + prob.nbytes + 24 * len(exp.row) + 9 * n
-        _check_limits(deadline, max_memory, nbytes, "state-space exploration")
-        frontier = visited.add_new(succ_codes)
-    del visited
+        if interner is None:
+            _check_limits(deadline, max_memory, nbytes, "state-space exploration")
+            frontier = visited.add_new(succ_codes)
+        else:                   # numbered as found, so the new ones are those after `known`
+            _check_limits(deadline, max_memory, nbytes + 100 * interner.count,
+                          "state-space exploration")
+            frontier = np.arange(known, interner.count, dtype=np.int64)
+    if interner is None:
+        del visited
+    else:
+        space = interner.count
 
     codes = np.concatenate(layers_codes)
     n_states = len(codes)
@@ -385,7 +507,8 @@ def build_game_graph(game: Game, *, deadline: float | None = None,
     graph = GameGraph(game=game, radix=radix, strides=strides, codes=codes,
                       owner=np.concatenate(owners), row_start=row_start,
                       choice_action=np.concatenate(ch_act), choice_start=choice_start,
-                      succ=succ, prob=prob, num_deadlocks=deadlocks)
+                      succ=succ, prob=prob, num_deadlocks=deadlocks,
+                      table=None if interner is None else interner.table(), interner=interner)
     graph.time_s["build"] = time.perf_counter() - t0
     log.info("explicit game: %d states, %d choices, %d transitions, %d deadlocks, %d BFS layers "
              "(%.2f s, %.1f MB)", graph.num_states, graph.num_choices, graph.num_transitions,

@@ -26,7 +26,7 @@ from symsg.errors import ParseError, SemanticError, Span, SymsgError, did_you_me
 from symsg.resources import lark_parser
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.requirements import SUPPORTED, UNSUPPORTED
-from symsg.frontend.source import LineIndex, check_parens, normalize, read_source, tokens_from
+from symsg.frontend.source import check_parens, line_index, normalize, read_source, tokens_from
 from symsg.frontend.turns import TURN_MODELS, TurnsProblem, parse_turns_option, validate_first, validate_model
 
 log = logging.getLogger(__name__)
@@ -166,7 +166,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str, start: str) -> Par
             lines = text.splitlines() or [""]
             span = Span(path, len(lines), len(lines[-1]) + 1)
             return ParseError(f"unexpected end of file; {expected}", span, source=text)
-        index = LineIndex(text)
+        index = line_index(text)
         offset = index.offset(tok.line, tok.column)
         head, open_at = _open_form(text, offset)
         names = set(exc.expected)

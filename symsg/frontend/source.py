@@ -15,6 +15,7 @@ editors agree. Every replacement is one character for one, so columns do not mov
 from __future__ import annotations
 
 import bisect
+import functools
 import re
 from dataclasses import dataclass
 from typing import Iterator
@@ -61,7 +62,12 @@ def read_source(path: str) -> str:
 
 
 class LineIndex:
-    """Maps between string offsets and 1-based (line, column) positions of a normalised text."""
+    """Maps between string offsets and 1-based (line, column) positions of a normalised text.
+
+    Build it with :func:`line_index`, which keeps the index of the last few texts: the
+    checks ask for thousands of positions in one file, and rebuilding the index for each
+    made them quadratic in the file's size.
+    """
 
     def __init__(self, text: str):
         self.text = text
@@ -82,6 +88,12 @@ class LineIndex:
         line, col = self.position(start)
         end_line, end_col = self.position(end)
         return Span(path, line, col, end_line, end_col)
+
+
+@functools.lru_cache(maxsize=8)
+def line_index(text: str) -> LineIndex:
+    """The (shared) :class:`LineIndex` of ``text``."""
+    return LineIndex(text)
 
 
 @dataclass(frozen=True)
@@ -128,7 +140,7 @@ def check_parens(text: str, path: str, what: str = "file") -> None:
     indent = 1
     at_line_start = True
     prev_end = 0
-    index = LineIndex(text)
+    index = line_index(text)
     for tok in tokens_from(text, 0):
         nl = text.rfind("\n", prev_end, tok.start)
         prev_end = tok.end
@@ -170,7 +182,7 @@ def span_of_word(text: str, path: str, span: Span, word: str | None = None,
                  after_paren: bool = False) -> Span:
     """A precise span inside ``span``: the first word token (optionally right after its '(')
     or the first token equal (case-insensitively) to ``word``; ``span`` itself if not found."""
-    index = LineIndex(text)
+    index = line_index(text)
     start = index.offset(span.line, span.col)
     limit = index.offset(span.end_line, span.end_col) if span.end_line and span.end_col else len(text)
     toks = tokens_from(text, start)
@@ -193,7 +205,7 @@ def type_span(text: str, path: str, name_span: Span, type_name: str) -> Span:
     Scans forward from the name past further names to the ``-`` and the type (or the
     ``(either ...)``) that applies to it.
     """
-    index = LineIndex(text)
+    index = line_index(text)
     start = index.offset(name_span.line, name_span.col)
     depth = 0
     seen_dash = False
