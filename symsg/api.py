@@ -268,6 +268,8 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
     t = time.perf_counter()
     report("parse")
     ppath = Path(problem)
+    if ppath.is_dir():
+        raise InputError(f"{ppath} is a directory; give the problem file")
     if not ppath.is_file():
         raise InputError(f"no such problem file: {ppath}")
     from symsg.frontend import pddl_parser
@@ -293,7 +295,7 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
         from symsg.logic.spec import read_spec
 
         spath = Path(spec)
-        if not spath.is_file():
+        if not spath.exists():
             raise InputError(f"no such spec file: {spath}")
         sp = read_spec(str(spath))
     if isinstance(turns, str):

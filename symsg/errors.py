@@ -113,6 +113,9 @@ class Warning_:
         return render_diagnostic("warning", self.message, self.span, self.notes, self.source)
 
 
+_EXCERPT = 100          # the longest source excerpt shown, in characters
+
+
 def render_diagnostic(kind: str, message: str, span: Span | None, notes: list[Note],
                       source: str | None) -> str:
     """Format ``kind: message`` with the source line and a caret under the span.
@@ -137,15 +140,24 @@ def render_diagnostic(kind: str, message: str, span: Span | None, notes: list[No
         src_lines = text.lstrip("\ufeff").splitlines()
         if 1 <= span.line <= len(src_lines):
             raw = src_lines[span.line - 1]
-            shown = raw.replace("\t", " ")
+            # one character for one, so the caret stays under the span: tabs as spaces,
+            # control characters (NUL, ...) never printed raw
+            shown = "".join(" " if c == "\t" else c if c.isprintable() else "\ufffd" for c in raw)
             num = str(span.line)
             pad = " " * len(num)
+            col = span.col
             width = 1
             if span.end_line == span.line and span.end_col is not None and span.end_col > span.col:
                 width = span.end_col - span.col
-            width = max(1, min(width, len(shown) - span.col + 1)) if len(shown) >= span.col else 1
+            width = max(1, min(width, len(shown) - col + 1)) if len(shown) >= col else 1
+            if len(shown) > _EXCERPT:             # clip a long line to a window around the span
+                start = max(0, min(col - 1 - _EXCERPT // 3, len(shown) - _EXCERPT))
+                end = start + _EXCERPT
+                shown = ("..." if start else "") + shown[start:end] + ("..." if end < len(shown) else "")
+                col = col - start + (3 if start else 0)
+                width = max(1, min(width, _EXCERPT - (col - 1)))
             lines.append(f"  {num} | {shown}")
-            lines.append(f"  {pad} | {' ' * (span.col - 1)}{'^' * width}")
+            lines.append(f"  {pad} | {' ' * (col - 1)}{'^' * width}")
     for note in notes:
         lines.append(f"  = {note.kind}: {note.message}")
     return "\n".join(lines)

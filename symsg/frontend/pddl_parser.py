@@ -119,6 +119,13 @@ def _token_span(path: str, tok: Token) -> Span:
     return Span(path, tok.line, tok.column, tok.end_line, tok.end_column)
 
 
+def _tokens_before(text: str, offset: int, n: int) -> list:
+    """The last ``n`` tokens that end before ``offset`` (a bounded look back)."""
+    start = max(0, text.rfind("\n", 0, max(0, text.rfind("\n", 0, offset))) - 200)
+    toks = [t for t in tokens_from(text, start) if t.end <= offset] if offset else []
+    return toks[-n:]
+
+
 def _display_name(terminal: str) -> str:
     return _terminal_display().get(terminal, terminal)
 
@@ -175,6 +182,13 @@ def _syntax_error(exc: UnexpectedInput, text: str, path: str, start: str) -> Par
             names = {n for n in names if not _display_name(n).startswith("':")
                      and (n != "NUMBER" or head == "probabilistic")}
             expected, keywords = _describe_expected(names or exc.expected)
+        before = _tokens_before(text, offset, 2)
+        if tok.value != "-" and len(before) == 2 and before[0].text.lower() == ":agent" \
+                and before[1].text.startswith("?"):
+            var = before[1]
+            return ParseError(f"the agent {var.text} has no type", index.span(path, var.start, var.end),
+                              source=text).with_help(f"write ':agent {var.text} - robot' (or '- human'): "
+                                                     "the type says which player owns the action")
         # atoms never hold a number or a '(': a keyword's arguments do
         word = _misspelt_keyword(text, open_at, offset) if tok.type in ("NUMBER", "LPAR") else None
         if word is not None:

@@ -45,10 +45,19 @@ def read_source(path: str) -> str:
     try:
         with open(path, "rb") as fh:
             data = fh.read()
+    except IsADirectoryError:
+        raise InputError(f"{path} is a directory, not a file") from None
     except OSError as exc:
         raise InputError(f"cannot read {path}: {exc.strerror or exc}") from None
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
+    nul = data.find(b"\x00")
+    if nul >= 0:                        # a binary file: say so, and never print its bytes
+        head = data[:nul].decode("utf-8", errors="replace")
+        line = head.count("\n") + 1
+        col = len(head) - (head.rfind("\n") + 1) + 1
+        raise InputError(f"{path} is a binary file, not text (a NUL byte at {line}:{col})")\
+            .with_help("give the PDDL or LTLf text file")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -124,10 +133,17 @@ def tokens_from(text: str, offset: int) -> Iterator[Tok]:
             yield Tok("word", m.group(), m.start(), m.end())
 
 
-def check_parens(text: str, path: str, what: str = "file") -> None:
-    """Raise a ParseError if the parentheses of ``text`` do not balance.
+#: the deepest nesting of parentheses symsg reads (its parser, checks and grounding recurse;
+#: real files stay far below it)
+MAX_NESTING = 128
 
-    An unmatched ``)`` is reported where it is. For a ``(`` that is never closed the
+
+def check_parens(text: str, path: str, what: str = "file") -> None:
+    """Raise a ParseError if the parentheses of ``text`` do not balance or nest too deep.
+
+    An unmatched ``)`` is reported where it is, and a ``)`` that closes the top-level form
+    while more text follows (other than a further ``(define``) is reported as the extra
+    one, rather than the last ``)`` of the file. For a ``(`` that is never closed the
     culprit is found by indentation: an open parenthesis (other than the outermost) should
     have been closed before a later line that starts with ``(`` at or left of the
     indentation of the line it opened on, or exactly at its own column (a sibling aligned
@@ -141,7 +157,19 @@ def check_parens(text: str, path: str, what: str = "file") -> None:
     at_line_start = True
     prev_end = 0
     index = line_index(text)
-    for tok in tokens_from(text, 0):
+    closed_top: Tok | None = None        # the ')' that closed the last top-level form
+    toks = list(tokens_from(text, 0))
+    for i, tok in enumerate(toks):
+        if closed_top is not None:
+            nxt = toks[i + 1] if i + 1 < len(toks) else None
+            if not (tok.kind == "(" and nxt is not None and nxt.text.lower() == "define"):
+                where = index.position(tok.start)
+                raise ParseError("this ')' closes the whole (define ...), but the file goes on",
+                                 index.span(path, closed_top.start, closed_top.end),
+                                 source=text).with_help(
+                    f"remove an extra ')' here or before it: the text from {where[0]}:{where[1]} "
+                    "on is outside the definition")
+            closed_top = None
         nl = text.rfind("\n", prev_end, tok.start)
         prev_end = tok.end
         if nl >= 0:
@@ -160,12 +188,18 @@ def check_parens(text: str, path: str, what: str = "file") -> None:
                     break
         if tok.kind == "(":
             stack.append((tok.start, col, indent))
+            if len(stack) > MAX_NESTING:
+                raise ParseError(f"nesting too deep: more than {MAX_NESTING} nested parentheses",
+                                 index.span(path, tok.start, tok.end), source=text).with_help(
+                    "flatten the formula, e.g. nested (and (and ...)) into one (and ...)")
         elif tok.kind == ")":
             if not stack:
                 raise ParseError("unmatched ')'", index.span(path, tok.start, tok.end),
                                  source=text).with_help(
                     "remove it, or add the '(' it was meant to close")
             stack.pop()
+            if not stack:
+                closed_top = tok
     if not stack:
         return
     # the suspect was "closed" by a later ')' that belonged to an outer parenthesis

@@ -406,6 +406,29 @@ def _syntax_error(err: UnexpectedInput, text: str, path: str) -> ParseError:
     return ParseError(message, span, source=text, notes=notes)
 
 
+#: the deepest nesting of operators and parentheses symsg reads: the AST is built, and the
+#: DFA constructed, by recursive functions; real formulas stay far below it
+MAX_NESTING = 128
+
+
+def _check_depth(tree, text: str, path: str) -> None:
+    """Refuse a parse tree nested deeper than MAX_NESTING (walked without recursion)."""
+    from lark import Tree
+
+    stack = [(tree, 0)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_NESTING:
+            meta = node.meta
+            span = (Span(path, meta.line, meta.column, meta.line, meta.column + 1)
+                    if not getattr(meta, "empty", True) else Span(path, 1, 1, 1, 2))
+            raise ParseError(f"nesting too deep: more than {MAX_NESTING} nested operators and "
+                             "parentheses", span, source=text, notes=[Note(
+                                 "help", "split the formula with named propositions "
+                                         "(name := ...) or flatten it")])
+        stack.extend((c, depth + 1) for c in node.children if isinstance(c, Tree))
+
+
 def parse_tree(text: str, path: str, start: str):
     """Parse normalised ``text`` from ``start`` ("spec" or "formula_only") into AST parts."""
     _check_parentheses(text, path)
@@ -413,6 +436,7 @@ def parse_tree(text: str, path: str, start: str):
         tree = _lark().parse(text, start=start)
     except UnexpectedInput as err:
         raise _syntax_error(err, text, path) from None
+    _check_depth(tree, text, path)
     try:
         return _ToAst(path, text).transform(tree)
     except VisitError as err:

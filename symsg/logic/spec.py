@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from symsg.errors import InputError, Note, SemanticError, Span, did_you_mean
+from symsg.errors import Note, SemanticError, Span, did_you_mean
 from symsg.logic.ltlf_ast import Formula, LAtom, first_temporal, substitute, walk
 from symsg.logic.ltlf_parser import normalise_text, parse_ltlf, parse_tree  # noqa: F401
 from symsg.logic.printer import to_text
@@ -130,12 +130,8 @@ def parse_spec(text: str, path: str = "<string>") -> Spec:
 
 
 def read_spec(path: str) -> Spec:
-    """Read and parse a spec file (UTF-8, BOM and CRLF line endings accepted)."""
-    try:
-        with open(path, encoding="utf-8-sig") as fh:
-            text = fh.read()
-    except UnicodeDecodeError as err:
-        raise InputError(f"{path}: not UTF-8 text (byte {err.start}: {err.reason})") from None
-    except OSError as err:
-        raise InputError(f"cannot read spec file {path}: {err.strerror or err}") from None
-    return parse_spec(text, str(path))
+    """Read and parse a spec file (UTF-8, BOM and CRLF line endings accepted; a byte that is
+    not UTF-8 is reported at its line and column)."""
+    from symsg.frontend.source import read_source
+
+    return parse_spec(read_source(str(path)), str(path))
