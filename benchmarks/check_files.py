@@ -9,15 +9,18 @@ problems (``(define (domain`` / ``(define (problem``; a file with both is a prob
 its domain inside). Each problem is paired with a domain by the first rule that applies:
 
 1. the problem file itself holds a ``(define (domain ...))`` (IPPC 2008's shape);
-2. a file beside it named after it: ``p01-domain.pddl``, ``domain-p01.pddl``,
-   ``domain_p01.pddl``, ``p01_domain.pddl`` or ``d01.pddl`` for ``p01.pddl``;
+2. a file named after it: ``p01-domain.pddl``, ``domain-p01.pddl``, ``domain_p01.pddl``,
+   ``p01_domain.pddl`` or ``d01.pddl`` beside ``p01.pddl``; for a numbered problem such as
+   ``instance-3.pddl``, ``domain-3.pddl`` (or ``domain3``, ``domain_3``) beside it or in
+   a sibling ``domains/`` folder (the layout of the potassco IPC collection);
 3. ``domain.pddl`` beside it;
 4. the one domain file beside it (or, failing that, in its parent folder) whose
    ``(define (domain NAME))`` is the problem's ``(:domain NAME)``.
 
 Problems without a domain get status ``no-domain``. Each pair is run in a child process,
-``python -m symsg COMMAND PROBLEM --domain DOMAIN --json --timeout T`` (``info`` by
-default: parse, check, ground and count the reachable states; ``solve`` also solves the
+``load`` by default (the library's ``symsg.load(...).build()``: parse, check and ground,
+no state enumeration), or ``python -m symsg info|solve PROBLEM --domain DOMAIN --json
+--timeout T`` (``info`` also counts the reachable states, ``solve`` also solves the
 problem's default task). Status by exit code: 0 ``accepted``, 2 ``refused`` (the first
 line of the message is kept), 3 ``limit`` (time or memory), a kill ``timeout``, anything
 else ``crashed``. The CSV (``--out``, default ``check_files.csv``) has one row per problem:
@@ -79,6 +82,11 @@ def pair(folder: Path) -> list[tuple[Path, Path | None]]:
         named = [p.with_name(n) for n in (f"{stem}-domain.pddl", f"domain-{stem}.pddl",
                                           f"domain_{stem}.pddl", f"{stem}_domain.pddl",
                                           re.sub(r"^p(\d+)", r"d\1", stem) + ".pddl")]
+        num = re.search(r"(\d+)$", stem)
+        if num:                      # instances/instance-3.pddl with domains/domain-3.pddl
+            n = num.group(1)
+            named += [where / f"domain-{n}.pddl" for where in (p.parent, p.parent.parent / "domains")]
+            named += [p.with_name(f"domain{n}.pddl"), p.with_name(f"domain_{n}.pddl")]
         found = next((d for d in named if d in domains and d != p), None)
         if found is None and p.with_name("domain.pddl") in domains:
             found = p.with_name("domain.pddl")
@@ -92,6 +100,27 @@ def pair(folder: Path) -> list[tuple[Path, Path | None]]:
     return out
 
 
+#: the child of ``--command load``: parse, check and ground (the IR), no state enumeration;
+#: errors are reported as the command line reports them (message, exit 2 or 3)
+_LOAD = """
+import json, sys
+import symsg
+from symsg.errors import InputError, ResourceLimit
+try:
+    domain = sys.argv[2] if sys.argv[2] != sys.argv[1] else None   # a combined file
+    game = symsg.load(sys.argv[1], domain=domain).build("explicit")
+except InputError as exc:
+    print(exc.render(), file=sys.stderr)
+    sys.exit(2)
+except ResourceLimit as exc:
+    print(f"error: {exc}", file=sys.stderr)
+    sys.exit(3)
+info = game.ir.info
+print(json.dumps({"players": info.get("players"), "ground_actions": info.get("ground_actions"),
+                  "variables": info.get("variables")}))
+"""
+
+
 def run_one(problem: Path, domain: Path | None, command: str, engine: str, timeout: float,
             extra: list[str]) -> dict:
     row = {"file": str(problem), "domain": str(domain) if domain else "", "status": "",
@@ -99,10 +128,13 @@ def run_one(problem: Path, domain: Path | None, command: str, engine: str, timeo
     if domain is None:
         row.update(status="no-domain", message="no domain file found (see the pairing rules)")
         return row
-    args = [sys.executable, "-m", "symsg", command, str(problem), "--json", "--engine", engine,
-            "--timeout", str(timeout)] + extra
-    if domain != problem:
-        args[4:4] = ["--domain", str(domain)]
+    if command == "load":
+        args = [sys.executable, "-c", _LOAD, str(problem), str(domain)]
+    else:
+        args = [sys.executable, "-m", "symsg", command, str(problem), "--json", "--engine", engine,
+                "--timeout", str(timeout)] + extra
+        if domain != problem:
+            args[4:4] = ["--domain", str(domain)]
     t0 = time.perf_counter()
     try:
         r = subprocess.run(args, capture_output=True, text=True, timeout=timeout + 30)
@@ -115,7 +147,7 @@ def run_one(problem: Path, domain: Path | None, command: str, engine: str, timeo
     if r.returncode == 0:
         try:
             out = json.loads(r.stdout.strip().splitlines()[-1])
-            row["states"] = out.get("states", "")
+            row["states"] = out.get("states", "") if "states" in out else ""
             players = out.get("players") or out.get("grounding", {}).get("players")
             row["players"] = " ".join(players) if players else ""
         except (ValueError, IndexError):
@@ -130,8 +162,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("folder", type=Path, help="a folder of PDDL files (searched recursively)")
     ap.add_argument("--out", type=Path, default=Path("check_files.csv"), help="the CSV to write")
-    ap.add_argument("--command", choices=["info", "solve"], default="info",
-                    help="info: load and count states (default); solve: also solve")
+    ap.add_argument("--command", choices=["load", "info", "solve"], default="load",
+                    help="load: parse, check and ground (default); info: also count the "
+                         "reachable states; solve: also solve")
     ap.add_argument("--engine", default="explicit", help="the engine symsg uses (default explicit)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per problem (default 60)")
     ap.add_argument("--jobs", type=int, default=1, help="problems run in parallel (default 1)")

@@ -9,6 +9,8 @@ import importlib.util
 import shutil
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 EX = ROOT / "examples"
 
@@ -46,14 +48,17 @@ def test_pairing_rules(tmp_path):
                      "named/p04.pddl": "named/p03-domain.pddl", "named/p05.pddl": None}
 
 
-def test_statuses_in_the_csv(tmp_path):
+@pytest.mark.parametrize("command", ["load", "info"])
+def test_statuses_in_the_csv(tmp_path, command):
     root = _folder(tmp_path)
     out = tmp_path / "out.csv"
-    assert _module().main([str(root), "--out", str(out), "--timeout", "60"]) == 0
+    assert _module().main([str(root), "--out", str(out), "--timeout", "60", "--command", command]) == 0
     rows = {Path(r["file"]).relative_to(root).as_posix(): r for r in csv.DictReader(out.open())}
     assert {k: r["status"] for k, r in rows.items()} == {
         "split/p01.pddl": "accepted", "ippc/p01.pddl": "accepted", "named/p03.pddl": "accepted",
         "named/p04.pddl": "refused", "named/p05.pddl": "no-domain"}
-    assert rows["split/p01.pddl"]["players"] == "robot" and int(rows["split/p01.pddl"]["states"]) > 1
+    assert rows["split/p01.pddl"]["players"] == "robot"
+    if command == "info":
+        assert int(rows["split/p01.pddl"]["states"]) > 1
     assert "unknown object 'zz'" in rows["named/p04.pddl"]["message"]
     assert float(rows["ippc/p01.pddl"]["seconds"]) > 0

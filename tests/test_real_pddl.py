@@ -363,7 +363,7 @@ def test_expected_lists_fit_the_form_they_are_in():
 
     with pytest.raises(InputError) as exc:
         parse_domain(FEATURE_DOMAIN.format(section="", pre="(p)", eff="(when (and (p) ?x) (p))"))
-    assert exc.value.message == "unexpected '?x' in (and ...); expected one of: '(', ')'"
+    assert exc.value.message == "unexpected '?x' in (and ...); expected one of: '(', ')', a name"
     with pytest.raises(InputError) as exc:
         parse_problem("(define (problem p) (:domain d) (:objects - board a) (:init) (:goal (p)))")
     assert "a typed list names the objects before their type" in exc.value.render()
@@ -390,3 +390,23 @@ def test_the_line_index_is_built_once_per_file(monkeypatch):
     d = parse_domain(text)
     assert len(d.actions) == 300
     assert len(built) <= 2
+
+
+def test_ippc_2008_bare_reward_fluent(tmp_path):
+    """IPPC 2008's blocksworld writes (decrease reward 1), without parentheses."""
+    import symsg
+
+    path = _write(tmp_path, "grab.pddl", REWARDS.replace("(decrease (reward) 2)", "(decrease reward 2)"))
+    res = symsg.load(path).build("explicit").solve()
+    assert res.objective == "rmin" and res.value == pytest.approx(8 / 3, rel=1e-5)
+
+
+def test_a_bare_zero_ary_atom_is_read_with_a_warning():
+    """mdpsim's files (IPPC 2008 rectangle-tireworld) write `dead` for (dead)."""
+    text = FEATURE_DOMAIN.format(section="", pre="(and (p) (not dead))", eff="(when (p) dead)").replace(
+        "(q ?x))", "(q ?x) (dead))")
+    d = parse_domain(text)
+    w = [x for x in check_domain(d) if "written without parentheses" in x.message]
+    assert len(w) == 2 and w[0].span.line == 4
+    problem = "(define (problem s) (:domain d) (:objects o) (:init (p)) (:goal (dead)))"
+    assert _value(text, problem)[0] == 1.0

@@ -23,7 +23,7 @@ from symsg.errors import Note, SemanticError, Span, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_format import format_number
 from symsg.frontend.requirements import UNSUPPORTED, expand
-from symsg.frontend.source import span_of_word, type_span
+from symsg.frontend.source import line_index, span_of_word, type_span
 
 PROB_TOLERANCE = Fraction(1, 10**9)
 PLAYER_TYPES = ("robot", "human")
@@ -239,6 +239,12 @@ class _DomainChecker(_Checker):
         return objects[term.name].types
 
     def check_atom(self, atom: A.Atom, scope, where: str, objects, object_kind: str) -> None:
+        if atom.span is not None and self.source is not None and not atom.args:
+            start = line_index(self.source).offset(atom.span.line, atom.span.col)
+            if self.source[start:start + 1] != "(":
+                self.warn(f"the atom '{atom.predicate}' is written without parentheses; it is "
+                          f"read as ({atom.predicate})", atom.span,
+                          f"write ({atom.predicate}), as PDDL does")
         decl = self.predicates.get(atom.predicate)
         if decl is None:
             raise self.unknown("predicate", atom.predicate, self.name_span(atom.span),

@@ -379,6 +379,14 @@ class _Builder(Transformer):
     def atom(self, meta, children):
         return A.Atom(str(children[0]).lower(), tuple(children[1:]), self._span(meta))
 
+    def bare_atom(self, meta, children):
+        # mdpsim's (IPPC 2008's) 0-ary atom without parentheses: `dead` for (dead)
+        return A.Atom(str(children[0]).lower(), (), self._tspan(children[0]))
+
+    def bare_add_effect(self, meta, children):
+        atom = self.bare_atom(meta, children)
+        return A.AddEffect(atom, atom.span)
+
     def empty_and(self, meta, children):
         return A.And((), self._span(meta))
 
@@ -461,6 +469,8 @@ class _Builder(Transformer):
         op = str(op_tok).lower()
         span = self._span(meta)
         fn = args[0].words() if args and isinstance(args[0], _Sexp) else None
+        if args and isinstance(args[0], Token) and str(args[0]).lower() in ("reward", "total-cost"):
+            fn = [str(args[0])]           # IPPC 2008 writes (decrease reward 1)
         amount = None
         if len(args) == 2 and isinstance(args[1], Token):
             try:

@@ -2,7 +2,8 @@
 
 The accepted set is the one of docs/pddl.md (PDDL 1.2/2.1 ADL flags, PPDDL's
 ``:probabilistic-effects`` and ``:rewards`` (read as costs), IPC 2008's ``:action-costs``,
-MA-PDDL's ``:multi-agent`` and CoDMAP's privacy flags, which do not change the game).
+MA-PDDL's ``:multi-agent``, CoDMAP's privacy flags and mdpsim's ``:mdp``, which do not
+change the game).
 Using a feature without declaring its requirement is only a *warning* (many published
 files forget ``:typing`` or ``:negative-preconditions`` and planners accept them);
 ``:multi-agent`` is never demanded, since every symsg action has an agent.
@@ -15,7 +16,7 @@ SUPPORTED: tuple[str, ...] = (
     "strips", "typing", "negative-preconditions", "disjunctive-preconditions", "equality",
     "existential-preconditions", "universal-preconditions", "quantified-preconditions",
     "conditional-effects", "probabilistic-effects", "action-costs", "adl", "multi-agent",
-    "rewards", "unfactored-privacy", "factored-privacy",
+    "rewards", "unfactored-privacy", "factored-privacy", "mdp",
 )
 
 #: flags of PDDL 1.2 - 3.1, PDDL+ and FOND that name features symsg does not support. Declaring
