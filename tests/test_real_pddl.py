@@ -410,3 +410,55 @@ def test_a_bare_zero_ary_atom_is_read_with_a_warning():
     assert len(w) == 2 and w[0].span.line == 4
     problem = "(define (problem s) (:domain d) (:objects o) (:init (p)) (:goal (dead)))"
     assert _value(text, problem)[0] == 1.0
+
+
+# ---------------------------------------------------------------- older IPC files
+
+def test_pddl_1_2_vars_are_more_parameters():
+    text = FEATURE_DOMAIN.format(section="", pre="(q ?y)", eff="(and (p) (not (q ?y)))").replace(
+        ":parameters (?x)", ":parameters (?x) :vars (?y)")
+    d = parse_domain(text)
+    assert [p.name for p in d.actions[0].parameters] == ["x", "y"]
+    problem = "(define (problem s) (:domain d) (:objects o1 o2) (:init (q o2)) (:goal (and (p) (not (q o2)))))"
+    assert _value(text, problem)[0] == 1.0
+
+
+def test_negative_initial_literals_restate_the_closed_world():
+    from symsg.errors import InputError
+
+    problem = "(define (problem s) (:domain d) (:objects o) (:init (not (p)) (q o)) (:goal (p)))"
+    assert parse_problem(problem).init == parse_problem(problem.replace("(not (p)) ", "")).init
+    with pytest.raises(InputError, match="both true and false in :init"):
+        parse_problem(problem.replace("(q o)", "(q o) (p)"))
+
+
+def test_a_lisp_in_package_header_is_ignored():
+    text = '(in-package "PDDL")\n' + FEATURE_DOMAIN.format(section="", pre="(p)", eff="(pq)")
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError) as exc:           # positions are those of the file
+        parse_domain(text)
+    assert exc.value.span.line == 5 and "unknown predicate 'pq'" in exc.value.message
+
+
+def test_a_type_declared_twice_has_both_parents():
+    text = FEATURE_DOMAIN.format(section="", pre="(p)", eff="(p)").replace(
+        "(:requirements :strips)", "(:requirements :strips :typing) (:types area place - object area - surface surface)")
+    d = parse_domain(text)
+    w = [x for x in check_domain(d) if "declared twice" in x.message]
+    assert len(w) == 1 and "its parents are surface" in w[0].message
+    problem = ("(define (problem s) (:domain d) (:objects a1 - area) (:init) "
+               "(:goal (forall (?s - surface) (p))))")
+    from symsg.model.objects import make_universe
+
+    assert make_universe(d, parse_problem(problem)).objects_of(("surface",)) == ("a1",)
+
+
+def test_an_object_repeating_a_constant_of_the_same_type_is_one_object():
+    from symsg.frontend.pddl_check import check_problem
+
+    text = FEATURE_DOMAIN.format(section="(:constants c1 - object)", pre="()", eff="(p)")
+    problem = "(define (problem s) (:domain d) (:objects c1 o) (:init) (:goal (p)))"
+    w = check_problem(parse_domain(text), parse_problem(problem))
+    assert any("also a constant of the domain" in x.message for x in w)
+    assert _value(text, problem)[0] == 1.0

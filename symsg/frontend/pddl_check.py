@@ -145,8 +145,18 @@ class _DomainChecker(_Checker):
 
     def check_types(self) -> None:
         d = self.domain
-        self.duplicates("type", ((t.name, t.span) for t in d.types))
-        decls = {t.name: t for t in d.types}
+        decls: dict[str, A.TypeDecl] = {}
+        for t in d.types:           # a type declared twice has the parents of both (PDDL)
+            if t.name in decls:
+                first = decls[t.name]
+                merged = tuple(dict.fromkeys(p for p in first.parents + t.parents if p != "object")) \
+                    or ("object",)
+                self.warn(f"type '{t.name}' is declared twice; its parents are "
+                          f"{_show_types(merged) if len(merged) == 1 else ', '.join(merged)}",
+                          t.span, f"it is first declared at {self.at(first.span)}")
+                decls[t.name] = A.TypeDecl(t.name, merged, first.span)
+            else:
+                decls[t.name] = t
         self.types = _Types(decls)
         if d.types:
             self.feature("typing", d.types[0].span)
@@ -508,9 +518,14 @@ def check_problem(domain: A.Domain, problem: A.Problem) -> list[Warning_]:
     c.check_typed(problem.objects)
     for o in problem.objects:
         if o.name in dc.constants:
-            raise c.error(f"object '{o.name}' is already a constant of the domain", o.span,
-                          f"remove it from (:objects ...) (the constant is declared at "
-                          f"{c.at(dc.constants[o.name].span)})")
+            const = dc.constants[o.name]
+            if set(const.types) != set(o.types):
+                raise c.error(f"object '{o.name}' is already a constant of the domain, of type "
+                              f"{_show_types(const.types)}", o.span,
+                              f"remove it from (:objects ...) (the constant is declared at "
+                              f"{c.at(const.span)})")
+            c.warn(f"object '{o.name}' is also a constant of the domain; it is one object",
+                   o.span, f"the constant is declared at {c.at(const.span)}")
     objects = {**dc.constants, **{o.name: o for o in problem.objects}}
     for atom in problem.init:
         c.check_atom(atom, {}, ":init", objects, "object")

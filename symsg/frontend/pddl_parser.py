@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import logging
+import re
 import time
 from fractions import Fraction
 
@@ -46,6 +47,8 @@ _TERMINAL_NAMES = {
 }
 #: terminals that only catch refused features: never listed as expected
 _HIDDEN_TERMINALS = {"UNSUPPORTED_SECTION", "COMPARISON", "ANYWORD"}
+#: legacy keywords read for old files, not worth suggesting
+_HIDDEN_KEYWORDS = {"':vars'"}
 
 
 @functools.lru_cache(maxsize=1)
@@ -71,7 +74,8 @@ def _describe_expected(names) -> tuple[str, list[str]]:
     """("expected one of: '(', a name, ')'", literal keyword texts) for a set of terminals."""
     display = _terminal_display()
     shown = sorted({display.get(n, n) for n in names
-                    if not n.startswith("__IGNORE") and n not in _HIDDEN_TERMINALS},
+                    if not n.startswith("__IGNORE") and n not in _HIDDEN_TERMINALS
+                    and display.get(n) not in _HIDDEN_KEYWORDS},
                    key=lambda s: (s not in ("'('", "')'"), s != "'('", not s.startswith("'"), s))
     keywords = [s.strip("'") for s in shown if s.startswith("'") and len(s) > 3]
     if len(shown) == 1:
@@ -336,6 +340,9 @@ class _Builder(Transformer):
     def parameters_field(self, meta, children):
         return ("parameters", children[0], meta)
 
+    def vars_field(self, meta, children):
+        return ("vars", children[0], meta)
+
     def precondition_field(self, meta, children):
         return ("precondition", children[0], meta)
 
@@ -350,7 +357,8 @@ class _Builder(Transformer):
                 raise self._error(ParseError, f"':{key}' given twice in action '{name_tok}'",
                                   self._span(fmeta), "remove one of them")
             fields[key] = value
-        return A.ActionDecl(str(name_tok).lower(), fields.get("agent"), fields.get("parameters", ()),
+        params = tuple(fields.get("parameters", ())) + tuple(fields.get("vars", ()))
+        return A.ActionDecl(str(name_tok).lower(), fields.get("agent"), params,
                             fields.get("precondition"), fields.get("effect"), self._span(meta))
 
     def domain(self, meta, children):
@@ -543,8 +551,18 @@ class _Builder(Transformer):
                               f"write (= ({str(fn).lower()}) 0) or leave it out")
         return None
 
+    def negative_init(self, meta, children):
+        # (not (p)) in :init restates the closed world; kept only to check it against (p)
+        return ("not", children[0])
+
     def init(self, meta, children):
-        return ("init", tuple(c for c in children if c is not None))
+        atoms = [c for c in children if isinstance(c, A.Atom)]
+        listed = set(atoms)
+        for c in children:
+            if isinstance(c, tuple) and c[1] in listed:
+                raise self._error(SemanticError, "this atom is both true and false in :init",
+                                  c[1].span, "remove (not ...) or the atom")
+        return ("init", tuple(atoms))
 
     def goal(self, meta, children):
         return ("goal", children[0], meta)
@@ -675,8 +693,16 @@ def _implicit_types(types: list[A.TypeDecl], refs: set[str]) -> tuple[A.TypeDecl
     return tuple(types) + tuple(extra.values())
 
 
+_IN_PACKAGE = re.compile(r"\A(\s|;[^\n]*)*\(\s*in-package\s+[^()]*\)", re.IGNORECASE)
+
+
 def _parse(text: str, path: str, start: str):
     text = normalize(text)
+    m = _IN_PACKAGE.match(text)
+    if m:           # a Lisp (in-package ...) header (IPC 1998): blanked, columns unchanged
+        head = m.group(0)
+        log.warning("%s: the Lisp form (in-package ...) before the definition is ignored", path)
+        text = re.sub(r"[^\n]", " ", head) + text[len(head):]
     check_parens(text, path, start)
     try:
         tree = _lark().parse(text, start=start)

@@ -1,6 +1,6 @@
 (define (problem p1)
   (:domain mini)
-  (:objects a b - block l1 table - location arm - robot bob - human)
+  (:objects a b - block l1 - location table - block arm - robot bob - human)
   (:init (at a l1) (at b l2) (free) (= (total-cost) 0))
   (:goal (and (at a l2) (at b l1)))
   (:metric minimize (total-cost))
