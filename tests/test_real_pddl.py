@@ -184,7 +184,8 @@ FEATURE_DOMAIN = """(define (domain d) (:requirements :strips)
     ("", "(preference p1 (p))", "(p)", "preferences (preference ...) are not supported", "(preference"),
     ("", "(p)", "(assign (fuel ?x) 3)", "numeric fluents (fuel) are not supported", "(assign"),
     ("", "(p)", "(scale-up (total-cost) 2)", "numeric effects (scale-up ...) are not supported", "(scale-up"),
-    ("", "(p)", "(increase (total-cost) (fuel ?x))", "the amount of (increase (total-cost) ...) must be a number", "(fuel ?x)"),
+    ("", "(p)", "(increase (total-cost) (fuel ?x))", "unknown function 'fuel'", "fuel"),
+    ("", "(p)", "(increase (total-cost) (* 2 (fuel ?x)))", "the amount of (increase (total-cost) ...) must be a number", "(* 2"),
     ("", "(p)", "(decrease (total-cost) 1)", "(decrease (total-cost) ...) lowers the cost", "(decrease"),
     ("", "(p)", "(oneof (p) (q ?x))", "non-deterministic effects (oneof) are not supported", "(oneof"),
     ("", "(p)", "(increase (reward) 5)", "a reward gained by an action is not supported", "(increase (reward)"),
@@ -462,3 +463,54 @@ def test_an_object_repeating_a_constant_of_the_same_type_is_one_object():
     w = check_problem(parse_domain(text), parse_problem(problem))
     assert any("also a constant of the domain" in x.message for x in w)
     assert _value(text, problem)[0] == 1.0
+
+
+# ---------------------------------------------------------------- IPC 2008 action costs
+
+ROADS = """
+(define (domain roads)
+  (:requirements :typing :action-costs)
+  (:types place)
+  (:predicates (at ?p - place) (road ?a ?b - place))
+  (:functions (total-cost) - number (road-length ?a ?b - place) - number)
+  (:action drive :parameters (?a ?b - place)
+    :precondition (and (at ?a) (road ?a ?b))
+    :effect (and (not (at ?a)) (at ?b) (increase (total-cost) (road-length ?a ?b)))))
+"""
+ROADS_PROBLEM = """
+(define (problem roads-1) (:domain roads) (:objects a b c d - place)
+  (:init (at a) (road a b) (road b d) (road a c) (road c d) (road a d)
+         (= (road-length a b) 2) (= (road-length b d) 3) (= (road-length a c) 1)
+         (= (road-length c d) 1.5) (= (road-length a d) 7) (= (total-cost) 0))
+  (:goal (at d)) (:metric minimize (total-cost)))
+"""
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_costs_from_static_functions(engine):
+    value, g = _value(ROADS, ROADS_PROBLEM, "rmin", engine)
+    assert value == pytest.approx(2.5)                 # a -> c -> d: 1 + 1.5
+    assert sorted(a.cost for a in g.actions) == [1, 1.5, 2, 3, 7]
+
+
+def test_an_undefined_cost_makes_the_action_inapplicable():
+    problem = ROADS_PROBLEM.replace("(= (road-length c d) 1.5) ", "")
+    value, g = _value(ROADS, problem, "rmin")
+    assert value == pytest.approx(5)                   # a -> b -> d; drive c d has no cost
+    assert not any(a.name == "drive c d" for a in g.actions)
+
+
+def test_format_round_trip_of_function_costs():
+    from symsg.frontend.pddl_format import format_problem
+
+    d, p = parse_domain(ROADS), parse_problem(ROADS_PROBLEM)
+    assert parse_domain(format_domain(d)) == d
+    assert parse_problem(format_problem(p)) == p and len(p.function_values) == 5
+
+
+def test_an_undeclared_cost_function_is_an_error():
+    from symsg.errors import InputError
+
+    with pytest.raises(InputError, match="unknown function 'road-lenght'") as exc:
+        parse_domain(ROADS.replace("(road-length ?a ?b)))", "(road-lenght ?a ?b)))"))
+    assert "did you mean 'road-length'" in exc.value.render()

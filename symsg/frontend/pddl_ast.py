@@ -190,6 +190,9 @@ class IncreaseEffect:
     #: the fluent as the file wrote it when that was not (increase (total-cost) k): "reward"
     #: for PPDDL's (decrease (reward) k), which symsg reads as a cost k (not compared)
     written: str | None = field(default=None, compare=False, hash=False, repr=False)
+    #: IPC 2008's cost from a static function, (increase (total-cost) (road-length ?a ?b)):
+    #: the function term (``amount`` is then 0); its values are the problem's ``function_values``
+    amount_function: Atom | None = None
 
 
 Effect = Union[AddEffect, DeleteEffect, AndEffect, WhenEffect, ForallEffect, ProbabilisticEffect,
@@ -306,3 +309,5 @@ class Problem:
     source: str | None = field(default=None, compare=False, hash=False, repr=False)
     #: PPDDL's (:goal-reward R); symsg reads rewards as costs and does not use it (docs/pddl.md)
     goal_reward: Fraction | None = None
+    #: values of static cost functions from :init, ``(= (road-length a b) 12)``
+    function_values: tuple[tuple[Atom, Fraction], ...] = ()

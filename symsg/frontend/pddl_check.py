@@ -137,6 +137,7 @@ class _DomainChecker(_Checker):
         self.types = _Types({})
         self.predicates: dict[str, A.PredicateDecl] = {}
         self.constants: dict[str, A.TypedName] = {}
+        self.functions: dict[str, A.FunctionDecl] = {}
 
     def feature(self, requirement: str, span: Span | None) -> None:
         self.features.setdefault(requirement, span)
@@ -219,11 +220,12 @@ class _DomainChecker(_Checker):
                 raise self.error(f"duplicate function '{f.name}'", span,
                                  f"'{f.name}' is already declared at {self.at(fspans[f.name])}")
             fspans[f.name] = span
-            if f.name not in ("total-cost", "reward") or f.params:
-                raise self.error(f"unsupported function '{f.name}'", span,
-                                 "symsg supports only the action-cost function (total-cost) "
-                                 "(and PPDDL's (reward), read as costs)")
-            self.feature("action-costs" if f.name == "total-cost" else "rewards", f.span)
+            if f.name in ("total-cost", "reward") and f.params:
+                raise self.error(f"'{f.name}' takes no arguments", span)
+            # other functions are static: IPC 2008 action costs (their only use symsg allows)
+            self.check_typed(f.params)
+            self.feature("rewards" if f.name == "reward" else "action-costs", f.span)
+        self.functions = {f.name: f for f in d.functions}
 
     # ---------------------------------------------------------------- terms, atoms, formulas
 
@@ -340,6 +342,26 @@ class _DomainChecker(_Checker):
             if e.amount < 0:
                 raise self.error(f"negative cost {format_number(e.amount)}", e.span,
                                  "action costs must be non-negative")
+            if e.amount_function is not None:
+                self.check_function_term(e.amount_function, scope, where, self.constants, "constant")
+
+    def check_function_term(self, term: A.Atom, scope, where: str, objects, object_kind: str) -> None:
+        """A static function's term, ``(road-length ?a ?b)``: declared, with its arity."""
+        decl = self.functions.get(term.predicate)
+        span = term.span
+        if span is not None and self.source is not None and \
+                self.source[line_index(self.source).offset(span.line, span.col):][:1] == "(":
+            span = self.name_span(span)
+        if decl is None or decl.name in ("total-cost", "reward"):
+            raise self.unknown("function", term.predicate, span,
+                               {f.name: self.name_span(f.span) for f in self.domain.functions
+                                if f.name not in ("total-cost", "reward")},
+                               "declare it in (:functions ...)")
+        if len(term.args) != len(decl.params):
+            raise self.error(f"function '{decl.name}' takes {len(decl.params)} argument(s), got "
+                             f"{len(term.args)}", term.span)
+        for arg in term.args:
+            self.check_term(arg, scope, where, objects, object_kind)
 
     def check_probabilities(self, e: A.ProbabilisticEffect) -> None:
         total = Fraction(0)
@@ -529,6 +551,9 @@ def check_problem(domain: A.Domain, problem: A.Problem) -> list[Warning_]:
     objects = {**dc.constants, **{o.name: o for o in problem.objects}}
     for atom in problem.init:
         c.check_atom(atom, {}, ":init", objects, "object")
+    c.functions = dc.functions
+    for term, value in problem.function_values:
+        c.check_function_term(term, {}, ":init", objects, "object")
     if problem.goal is not None:
         c.check_formula(problem.goal, {}, ":goal", objects, "object")
     if problem.metric is not None and not problem.metric.reward:

@@ -137,7 +137,8 @@ def effect_sexp(e: A.Effect) -> Sexp:
             out.append(effect_sexp(b.effect))
         return out
     if isinstance(e, A.IncreaseEffect):
-        return ["increase", [e.function], format_number(e.amount)]
+        amount = _atom(e.amount_function) if e.amount_function is not None else format_number(e.amount)
+        return ["increase", [e.function], amount]
     raise TypeError(f"not an effect: {e!r}")
 
 
@@ -209,7 +210,8 @@ def format_problem(problem: A.Problem) -> str:
         parts.append(_section(":requirements", [":" + r for r in problem.requirements]))
     if problem.objects:
         parts.append(_section(":objects", _typed(problem.objects, False)))
-    parts.append(_section(":init", [_flat(_atom(a)) for a in problem.init]))
+    parts.append(_section(":init", [_flat(_atom(a)) for a in problem.init] +
+                          [_flat(["=", _atom(t), format_number(v)]) for t, v in problem.function_values]))
     if problem.goal is not None:
         parts.append("  (:goal " + _pretty(formula_sexp(problem.goal), 4) + ")")
     if problem.goal_reward is not None:

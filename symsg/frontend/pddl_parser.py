@@ -496,6 +496,13 @@ class _Builder(Transformer):
             raise self._error(SemanticError, f"numeric fluents ({name}) are not supported", span, help)
         if op not in ("increase", "decrease") or len(fn) != 1:
             raise self._error(SemanticError, f"numeric effects ({op} ...) are not supported", span, help)
+        if amount is None and name == "total-cost" and op == "increase" and len(args) == 2 \
+                and isinstance(args[1], _Sexp) and args[1].words():
+            words = args[1].words()        # IPC 2008: a static function's value is the cost
+            term = A.Atom(words[0].lower(), tuple(
+                A.Variable(w[1:].lower()) if w.startswith("?") else A.Constant(w.lower())
+                for w in words[1:]), args[1].span)
+            return A.IncreaseEffect("total-cost", Fraction(0), span, amount_function=term)
         if amount is None:
             raise self._error(SemanticError, f"the amount of ({op} ({name}) ...) must be a number",
                               args[-1].span if args and isinstance(args[-1], _Sexp) else span,
@@ -543,7 +550,12 @@ class _Builder(Transformer):
 
     def numeric_init(self, meta, children):
         fn, value = children[0], children[-1]
-        if str(fn).lower() not in ("total-cost", "reward") or len(children) != 2:
+        if str(fn).lower() not in ("total-cost", "reward"):
+            # a static function's value (IPC 2008 action costs); the checks refuse the others
+            atom = A.Atom(str(fn).lower(), tuple(A.Constant(str(t).lower(), self._tspan(t))
+                                                 for t in children[1:-1]), self._tspan(fn))
+            return ("value", atom, _fraction(value, self.path, self.text))
+        if len(children) != 2:
             raise self._error(SemanticError, "numeric fluents other than (total-cost) are not supported",
                               self._span(meta), "symsg's only numeric function is (total-cost)")
         if _fraction(value, self.path, self.text) != 0:
@@ -556,13 +568,15 @@ class _Builder(Transformer):
         return ("not", children[0])
 
     def init(self, meta, children):
+        values = tuple((c[1], c[2]) for c in children if isinstance(c, tuple) and c[0] == "value")
+        children = [c for c in children if not (isinstance(c, tuple) and c[0] == "value")]
         atoms = [c for c in children if isinstance(c, A.Atom)]
         listed = set(atoms)
         for c in children:
             if isinstance(c, tuple) and c[1] in listed:
                 raise self._error(SemanticError, "this atom is both true and false in :init",
                                   c[1].span, "remove (not ...) or the atom")
-        return ("init", tuple(atoms))
+        return ("init", (tuple(atoms), values))
 
     def goal(self, meta, children):
         return ("goal", children[0], meta)
@@ -623,6 +637,7 @@ class _Builder(Transformer):
         requirements: list[str] = []
         objects: list[A.TypedName] = []
         init: list[A.Atom] = []
+        values: list[tuple[A.Atom, Fraction]] = []
         single: dict[str, object] = {}
         for item in children[2:]:
             key = item[0]
@@ -631,7 +646,8 @@ class _Builder(Transformer):
             elif key == "objects":
                 objects.extend(item[1])
             elif key == "init":
-                init.extend(item[1])
+                init.extend(item[1][0])
+                values.extend(item[1][1])
             else:
                 if key in single:
                     raise self._error(ParseError, f"a second (:{key} ...) section", self._span(item[2]),
@@ -639,7 +655,8 @@ class _Builder(Transformer):
                 single[key] = item[1]
         return A.Problem(name, domain_name, tuple(requirements), tuple(objects), tuple(init),
                          single.get("goal"), single.get("metric"), single.get("turns"),
-                         self._span(meta), self.path, self.text, single.get("goal_reward"))
+                         self._span(meta), self.path, self.text, single.get("goal_reward"),
+                         tuple(values))
 
     def file(self, meta, children):
         return list(children)

@@ -114,8 +114,9 @@ class _Grounder:
     """Instantiates formulas and effects under a binding of variables to objects."""
 
     def __init__(self, domain: ast.Domain, universe: Universe, static_preds: frozenset[str],
-                 static_true: frozenset[AtomText]):
+                 static_true: frozenset[AtomText], function_values: dict | None = None):
         self.universe = universe
+        self.function_values: dict[AtomText, Fraction] = function_values or {}
         self.static_preds = static_preds
         self.static_true = static_true
         self.objects = set(universe.objects)
@@ -235,9 +236,16 @@ class _Grounder:
                 raise _error("conditional costs are not supported", e,
                              "put `(increase (total-cost) k)` at the top level of the effect "
                              "(not inside when, forall or probabilistic)")
-            if e.amount < 0:
-                raise _error(f"negative cost {e.amount}", e)
-            costs.append(Fraction(e.amount))
+            amount = Fraction(e.amount)
+            if e.amount_function is not None:     # IPC 2008: a static function's value
+                text = self._fluent(e.amount_function, binding)
+                if text not in self.function_values:
+                    costs.append(None)            # undefined: the action is not applicable
+                    return GNOOP
+                amount = self.function_values[text]
+            if amount < 0:
+                raise _error(f"negative cost {amount}", e)
+            costs.append(amount)
             return GNOOP
         raise TypeError(f"not a PDDL effect: {e!r}")
 
@@ -295,7 +303,10 @@ def instantiate(domain: ast.Domain, problem: ast.Problem, universe: Universe) ->
     init_texts = [atom_text(a.predicate, (t.name for t in a.args)) for a in problem.init]
     static_true = frozenset(t for a, t in zip(problem.init, init_texts) if a.predicate in static_preds)
     init = frozenset(t for a, t in zip(problem.init, init_texts) if a.predicate not in static_preds)
-    g = _Grounder(domain, universe, static_preds, static_true)
+    values = {atom_text(t.predicate, (a.name for a in t.args)): Fraction(v)
+              for t, v in getattr(problem, "function_values", ())}
+    g = _Grounder(domain, universe, static_preds, static_true, values)
+    undefined = 0
     facts = g.facts                                  # static facts, each once
     actions: list[GroundAction] = []
     single = single_agent(domain)
@@ -318,8 +329,14 @@ def instantiate(domain: ast.Domain, problem: ast.Problem, universe: Universe) ->
                     continue
                 costs: list[Fraction] = []
                 eff = GNOOP if schema.effect is None else g.effect(schema.effect, binding, True, costs)
+                if None in costs:
+                    # PDDL 2.1: an action whose cost function has no value is not applicable
+                    undefined += 1
+                    continue
                 actions.append(GroundAction(schema.name, tuple(binding[n] for n in names), player,
                                             pre, eff, sum(costs, Fraction(0)), schema.span))
+    if undefined:
+        log.info("%d ground actions dropped: their cost function has no value in :init", undefined)
     instantiated = len(actions)
     log.info("instantiated %d ground actions from %d schemas (%d static predicates)",
              instantiated, len(domain.actions), len(static_preds))
