@@ -514,3 +514,16 @@ def test_an_undeclared_cost_function_is_an_error():
     with pytest.raises(InputError, match="unknown function 'road-lenght'") as exc:
         parse_domain(ROADS.replace("(road-length ?a ?b)))", "(road-lenght ?a ?b)))"))
     assert "did you mean 'road-length'" in exc.value.render()
+
+
+def test_a_file_opening_with_comment_rulers_parses_fast():
+    """Regression: the (in-package ...) check backtracked exponentially on ';;;;...' lines."""
+    import time
+
+    # 26 semicolons: the old pattern took about 2^26 steps on them, the new one 26
+    text = ";" * 26 + "\n" + FEATURE_DOMAIN.format(section="", pre="(p)", eff="(p)")
+    t0 = time.perf_counter()
+    parse_domain(text)
+    assert time.perf_counter() - t0 < 2.0
+    header = (";" * 40 + "\n") + '(in-package "PDDL")\n'
+    assert parse_domain(header + FEATURE_DOMAIN.format(section="", pre="(p)", eff="(p)")).name == "d"

@@ -710,7 +710,9 @@ def _implicit_types(types: list[A.TypeDecl], refs: set[str]) -> tuple[A.TypeDecl
     return tuple(types) + tuple(extra.values())
 
 
-_IN_PACKAGE = re.compile(r"\A(\s|;[^\n]*)*\(\s*in-package\s+[^()]*\)", re.IGNORECASE)
+# comments and blanks, then (in-package ...); each comment line is matched one way only, so
+# that a file opening with a line of ';;;;' does not backtrack exponentially
+_IN_PACKAGE = re.compile(r"\A(?:\s*;[^\n]*\n)*\s*\(\s*in-package\s+[^()]*\)", re.IGNORECASE)
 
 
 def _parse(text: str, path: str, start: str):
