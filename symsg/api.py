@@ -203,6 +203,7 @@ class Game:
         res = mod.solve(self.ir, obj, epsilon=epsilon, sound=sound, timeout=timeout,
                         max_memory=max_memory, max_iterations=max_iterations,
                         check_strategy=check_strategy)
+        res.stats.setdefault("players", list(self.ir.players))
         for k, v in self.time_s.items():
             res.time_s.setdefault(k, v)
         if sound and not res.certified:
@@ -267,26 +268,34 @@ def load(problem: str | os.PathLike, spec: str | os.PathLike | None = None,
     t = time.perf_counter()
     report("parse")
     ppath = Path(problem)
+    if ppath.is_dir():
+        raise InputError(f"{ppath} is a directory; give the problem file")
     if not ppath.is_file():
         raise InputError(f"no such problem file: {ppath}")
     from symsg.frontend import pddl_parser
 
-    prob = pddl_parser.read_problem(str(ppath))
+    prob, inline = pddl_parser.read_task(str(ppath))      # the domain may be in the same file
     if domain is not None:
         dpath = Path(domain)
         if dpath.is_dir():
             raise InputError(f"the domain file {dpath} is a folder")
         if not dpath.is_file():
             raise InputError(f"no such domain file: {dpath}")
+        dom = _read_domain_of(dpath, prob)
+    elif inline is not None:
+        dpath, dom = ppath, inline
+        if dom.name != prob.domain_name:
+            raise InputError(f"{ppath} defines domain '{dom.name}', but its problem is of domain "
+                             f"'{prob.domain_name}'")
     else:
         dpath = find_domain(ppath, prob)
-    dom = _read_domain_of(dpath, prob)
+        dom = _read_domain_of(dpath, prob)
     sp = None
     if spec is not None:
         from symsg.logic.spec import read_spec
 
         spath = Path(spec)
-        if not spath.is_file():
+        if not spath.exists():
             raise InputError(f"no such spec file: {spath}")
         sp = read_spec(str(spath))
     if isinstance(turns, str):

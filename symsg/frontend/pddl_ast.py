@@ -187,6 +187,12 @@ class IncreaseEffect:
     function: str
     amount: Fraction
     span: Span | None = _span()
+    #: the fluent as the file wrote it when that was not (increase (total-cost) k): "reward"
+    #: for PPDDL's (decrease (reward) k), which symsg reads as a cost k (not compared)
+    written: str | None = field(default=None, compare=False, hash=False, repr=False)
+    #: IPC 2008's cost from a static function, (increase (total-cost) (road-length ?a ?b)):
+    #: the function term (``amount`` is then 0); its values are the problem's ``function_values``
+    amount_function: Atom | None = None
 
 
 Effect = Union[AddEffect, DeleteEffect, AndEffect, WhenEffect, ForallEffect, ProbabilisticEffect,
@@ -197,11 +203,17 @@ Effect = Union[AddEffect, DeleteEffect, AndEffect, WhenEffect, ForallEffect, Pro
 
 @dataclass(frozen=True)
 class TypeDecl:
-    """A declared type and its parent types (``either`` parents allowed; default ``object``)."""
+    """A declared type and its parent types (``either`` parents allowed; default ``object``).
+
+    ``implicit`` marks a type the file uses without declaring it: MA-PDDL's predefined
+    ``agent``, or a parent type that is not declared itself (a subtype of ``object``, with
+    a warning from the checks). The parser adds them; they are not compared.
+    """
 
     name: str
     parents: tuple[str, ...] = ("object",)
     span: Span | None = _span()
+    implicit: bool = field(default=False, compare=False, hash=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -277,6 +289,8 @@ class Metric:
     direction: str            # "minimize" | "maximize"
     function: str             # "total-cost"
     span: Span | None = _span()
+    #: written as PPDDL's (:metric maximize (reward)), read as minimize (total-cost) (not compared)
+    reward: bool = field(default=False, compare=False, hash=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -293,3 +307,7 @@ class Problem:
     path: str | None = field(default=None, compare=False, hash=False, repr=False)
     #: the (normalised) text it was parsed from, for diagnostics (not compared)
     source: str | None = field(default=None, compare=False, hash=False, repr=False)
+    #: PPDDL's (:goal-reward R); symsg reads rewards as costs and does not use it (docs/pddl.md)
+    goal_reward: Fraction | None = None
+    #: values of static cost functions from :init, ``(= (road-length a b) 12)``
+    function_values: tuple[tuple[Atom, Fraction], ...] = ()

@@ -4,10 +4,11 @@ Raises :class:`~symsg.errors.SemanticError` (span, source text, a help note: "di
 ..." with where the candidate was declared, or what to write) for names that are not
 declared, wrong arities, undeclared variables, actions without an MA-PDDL agent or with an
 agent that is neither a robot nor a human, bad probabilities (docs/semantics.md section 2),
-contradictory effects, duplicate definitions, wrongly typed objects, and unsupported
+duplicate definitions, wrongly typed objects, and unsupported
 metrics. Returns the warnings (:class:`~symsg.errors.Warning_`): a feature used without
 declaring its requirement (see :mod:`symsg.frontend.requirements`), a cost function used
-without declaring it.
+without declaring it, an outcome that adds and deletes the same atom (delete, then add),
+an undeclared parent type (read as a subtype of ``object``).
 
 ``check_domain`` and ``check_problem_alone`` need one file each and are run by the parser;
 the model layer calls ``check_problem(domain, problem)`` before grounding.
@@ -21,8 +22,8 @@ from typing import Iterable
 from symsg.errors import Note, SemanticError, Span, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_format import format_number
-from symsg.frontend.requirements import expand
-from symsg.frontend.source import span_of_word, type_span
+from symsg.frontend.requirements import UNSUPPORTED, expand
+from symsg.frontend.source import line_index, span_of_word, type_span
 
 PROB_TOLERANCE = Fraction(1, 10**9)
 PLAYER_TYPES = ("robot", "human")
@@ -136,6 +137,7 @@ class _DomainChecker(_Checker):
         self.types = _Types({})
         self.predicates: dict[str, A.PredicateDecl] = {}
         self.constants: dict[str, A.TypedName] = {}
+        self.functions: dict[str, A.FunctionDecl] = {}
 
     def feature(self, requirement: str, span: Span | None) -> None:
         self.features.setdefault(requirement, span)
@@ -144,18 +146,38 @@ class _DomainChecker(_Checker):
 
     def check_types(self) -> None:
         d = self.domain
-        self.duplicates("type", ((t.name, t.span) for t in d.types))
-        decls = {t.name: t for t in d.types}
+        decls: dict[str, A.TypeDecl] = {}
+        for t in d.types:           # a type declared twice has the parents of both (PDDL)
+            if t.name in decls:
+                first = decls[t.name]
+                merged = tuple(dict.fromkeys(p for p in first.parents + t.parents if p != "object")) \
+                    or ("object",)
+                self.warn(f"type '{t.name}' is declared twice; its parents are "
+                          f"{_show_types(merged) if len(merged) == 1 else ', '.join(merged)}",
+                          t.span, f"it is first declared at {self.at(first.span)}")
+                decls[t.name] = A.TypeDecl(t.name, merged, first.span)
+            else:
+                decls[t.name] = t
         self.types = _Types(decls)
         if d.types:
             self.feature("typing", d.types[0].span)
-        declared = {t.name: t.span for t in d.types}
+        declared = {t.name: t.span for t in d.types if not t.implicit}
         for t in d.types:
             for parent in t.parents:
                 if not self.types.known(parent):
                     entry = A.TypedName(t.name, t.parents, t.span)
                     raise self.unknown("type", parent, self.type_span(entry, parent), declared,
                                        "declare it in (:types ...)")
+        for t in d.types:
+            if t.implicit and t.name != "agent" and t.span is not None:
+                child = next(c for c in d.types if t.name in c.parents)
+                span = self.type_span(A.TypedName(child.name, child.parents, child.span), t.name)
+                guess = did_you_mean(t.name, [n for n in declared if n != child.name]
+                                     + ["object", "agent"])
+                self.warn(f"type '{t.name}' is used as a parent but not declared; it is read as "
+                          "a subtype of object", span,
+                          f"did you mean '{guess}'?" if guess else
+                          f"declare it in (:types ...), e.g. '{t.name} - object'")
         for t in d.types:
             if t.name == "object":
                 continue
@@ -186,8 +208,9 @@ class _DomainChecker(_Checker):
                 raise self.error(f"duplicate predicate '{p.name}'", span,
                                  f"'{p.name}' is already declared at {self.at(spans[p.name])}")
             spans[p.name] = span
+            # the variables of a predicate declaration only name its positions: repeated
+            # names, as in (in ?obj ?obj) of IPC 2000's logistics, are fine
             self.check_typed(p.params)
-            self.duplicates("parameter", ((f"?{v.name}", v.span) for v in p.params))
         self.predicates = {p.name: p for p in d.predicates}
         self.pred_spans = spans
         fspans: dict[str, Span | None] = {}
@@ -197,10 +220,12 @@ class _DomainChecker(_Checker):
                 raise self.error(f"duplicate function '{f.name}'", span,
                                  f"'{f.name}' is already declared at {self.at(fspans[f.name])}")
             fspans[f.name] = span
-            if f.name != "total-cost" or f.params:
-                raise self.error(f"unsupported function '{f.name}'", span,
-                                 "symsg supports only the action-cost function (total-cost)")
-            self.feature("action-costs", f.span)
+            if f.name in ("total-cost", "reward") and f.params:
+                raise self.error(f"'{f.name}' takes no arguments", span)
+            # other functions are static: IPC 2008 action costs (their only use symsg allows)
+            self.check_typed(f.params)
+            self.feature("rewards" if f.name == "reward" else "action-costs", f.span)
+        self.functions = {f.name: f for f in d.functions}
 
     # ---------------------------------------------------------------- terms, atoms, formulas
 
@@ -226,6 +251,12 @@ class _DomainChecker(_Checker):
         return objects[term.name].types
 
     def check_atom(self, atom: A.Atom, scope, where: str, objects, object_kind: str) -> None:
+        if atom.span is not None and self.source is not None and not atom.args:
+            start = line_index(self.source).offset(atom.span.line, atom.span.col)
+            if self.source[start:start + 1] != "(":
+                self.warn(f"the atom '{atom.predicate}' is written without parentheses; it is "
+                          f"read as ({atom.predicate})", atom.span,
+                          f"write ({atom.predicate}), as PDDL does")
         decl = self.predicates.get(atom.predicate)
         if decl is None:
             raise self.unknown("predicate", atom.predicate, self.name_span(atom.span),
@@ -297,10 +328,13 @@ class _DomainChecker(_Checker):
             for b in e.branches:
                 self.check_effect(b.effect, scope, where)
         elif isinstance(e, A.IncreaseEffect):
+            if e.written == "reward":          # PPDDL's (decrease (reward) k): a cost k
+                self.feature("rewards", e.span)
+                return
             self.feature("action-costs", e.span)
             span = self.name_span(e.span, e.function)
             if e.function != "total-cost":
-                raise self.error(f"unsupported function '{e.function}' in increase", span,
+                raise self.error(f"numeric fluents ({e.function}) are not supported", span,
                                  "symsg supports only (increase (total-cost) k)")
             if not any(f.name == "total-cost" for f in self.domain.functions):
                 self.warn("(total-cost) is used but not declared", span,
@@ -308,6 +342,26 @@ class _DomainChecker(_Checker):
             if e.amount < 0:
                 raise self.error(f"negative cost {format_number(e.amount)}", e.span,
                                  "action costs must be non-negative")
+            if e.amount_function is not None:
+                self.check_function_term(e.amount_function, scope, where, self.constants, "constant")
+
+    def check_function_term(self, term: A.Atom, scope, where: str, objects, object_kind: str) -> None:
+        """A static function's term, ``(road-length ?a ?b)``: declared, with its arity."""
+        decl = self.functions.get(term.predicate)
+        span = term.span
+        if span is not None and self.source is not None and \
+                self.source[line_index(self.source).offset(span.line, span.col):][:1] == "(":
+            span = self.name_span(span)
+        if decl is None or decl.name in ("total-cost", "reward"):
+            raise self.unknown("function", term.predicate, span,
+                               {f.name: self.name_span(f.span) for f in self.domain.functions
+                                if f.name not in ("total-cost", "reward")},
+                               "declare it in (:functions ...)")
+        if len(term.args) != len(decl.params):
+            raise self.error(f"function '{decl.name}' takes {len(decl.params)} argument(s), got "
+                             f"{len(term.args)}", term.span)
+        for arg in term.args:
+            self.check_term(arg, scope, where, objects, object_kind)
 
     def check_probabilities(self, e: A.ProbabilisticEffect) -> None:
         total = Fraction(0)
@@ -317,12 +371,20 @@ class _DomainChecker(_Checker):
                                  "probabilities must be between 0 and 1")
             total += b.prob
         if total > 1 + PROB_TOLERANCE:
+            if len(e.branches) == 1:
+                raise self.error(f"the probability {format_number(total)} is more than 1", e.branches[0].span,
+                                 "a probability lies between 0 and 1")
             raise self.error(f"the probabilities of this effect sum to {format_number(total)}, more than 1",
                              self.name_span(e.span, "probabilistic"),
                              " + ".join(format_number(b.prob) for b in e.branches) + f" = {format_number(total)}")
 
     def check_contradictions(self, e: A.Effect, outer: list) -> None:
-        """No outcome may add and delete the same atom unconditionally (docs/semantics.md 2)."""
+        """Warn where an outcome adds and deletes the same atom unconditionally.
+
+        PDDL 2.1 (and every planner) applies the deletes first, then the adds, so the atom
+        ends up true; files rely on it (IPC parcprinter). It is still worth a warning: it
+        is often a mistake.
+        """
         direct: list = list(outer)
         nested: list[A.ProbabilisticEffect] = []
 
@@ -340,9 +402,9 @@ class _DomainChecker(_Checker):
         for x in direct:
             if isinstance(x, A.DeleteEffect) and x.atom in adds:
                 add = adds[x.atom]
-                raise self.error(f"this outcome both adds and deletes {_show_atom(x.atom)}",
-                                 x.span, f"the add is at {self.at(add.span)}; make them exclusive "
-                                         "(e.g. with when) or remove one")
+                self.warn(f"this outcome both adds and deletes {_show_atom(x.atom)}; the delete "
+                          "comes first, so the atom is true afterwards", x.span,
+                          f"the add is at {self.at(add.span)}; remove the delete if that is meant")
         for p in nested:
             for b in p.branches:
                 self.check_contradictions(b.effect, direct)
@@ -351,6 +413,9 @@ class _DomainChecker(_Checker):
 
     def check_actions(self) -> None:
         spans: dict[str, Span | None] = {}
+        with_agent = next((a for a in self.domain.actions if a.agent is not None), None)
+        self.single_agent = with_agent is None
+        self.with_agent = with_agent
         for a in self.domain.actions:
             span = self.name_span(a.span, a.name)
             if a.name in spans:
@@ -362,9 +427,16 @@ class _DomainChecker(_Checker):
     def check_action(self, a: A.ActionDecl, name_span: Span | None) -> None:
         where = f"action '{a.name}'"
         if a.agent is None:
+            if self.single_agent:          # no action has an agent: the robot owns them all
+                scope = self.bind(a.parameters, {})
+                self.check_body(a, scope, where)
+                return
+            other = self.with_agent
             raise self.error(f"action '{a.name}' has no agent", name_span,
                              "add ':agent ?r - robot' (or '- human') after the action's name; "
-                             "the agent's type says which player owns the action")
+                             f"action '{other.name}' (at {self.at(self.name_span(other.span, other.name))}) "
+                             "has one, and a domain either gives every action an agent or none "
+                             "(then the robot owns every action)")
         self.check_typed([a.agent])
         players = [p for p in PLAYER_TYPES
                    if any(p in self.types.ancestors(t) for t in a.agent.types)]
@@ -376,11 +448,22 @@ class _DomainChecker(_Checker):
                              "an agent's type must be robot or human or a subtype of one, "
                              "e.g. (:types arm - robot person - human)")
         scope = self.bind((a.agent,) + a.parameters, {})
+        self.check_body(a, scope, where)
+
+    def check_body(self, a: A.ActionDecl, scope: dict, where: str) -> None:
         if a.precondition is not None:
             self.check_formula(a.precondition, scope, where, self.constants, "constant")
         if a.effect is not None:
             self.check_effect(a.effect, scope, where)
             self.check_contradictions(a.effect, [])
+
+    def unsupported_requirements(self, declared: Iterable[str], span: Span | None) -> None:
+        """Warn at each declared flag that names a feature symsg refuses where it is used."""
+        for req in declared:
+            if req in UNSUPPORTED:
+                self.warn(f"the file declares :{req}, but symsg does not support "
+                          f"{UNSUPPORTED[req]}; using them is an error",
+                          self.name_span(span, ":" + req) if span else None)
 
     def requirement_warnings(self, declared: Iterable[str]) -> None:
         have = expand(declared)
@@ -401,6 +484,7 @@ def check_domain(domain: A.Domain) -> list[Warning_]:
     c.check_types()
     c.check_declarations()
     c.check_actions()
+    c.unsupported_requirements(domain.requirements, domain.span)
     c.requirement_warnings(domain.requirements)
     return c.warnings
 
@@ -456,20 +540,36 @@ def check_problem(domain: A.Domain, problem: A.Problem) -> list[Warning_]:
     c.check_typed(problem.objects)
     for o in problem.objects:
         if o.name in dc.constants:
-            raise c.error(f"object '{o.name}' is already a constant of the domain", o.span,
-                          f"remove it from (:objects ...) (the constant is declared at "
-                          f"{c.at(dc.constants[o.name].span)})")
+            const = dc.constants[o.name]
+            if set(const.types) != set(o.types):
+                raise c.error(f"object '{o.name}' is already a constant of the domain, of type "
+                              f"{_show_types(const.types)}", o.span,
+                              f"remove it from (:objects ...) (the constant is declared at "
+                              f"{c.at(const.span)})")
+            c.warn(f"object '{o.name}' is also a constant of the domain; it is one object",
+                   o.span, f"the constant is declared at {c.at(const.span)}")
     objects = {**dc.constants, **{o.name: o for o in problem.objects}}
     for atom in problem.init:
         c.check_atom(atom, {}, ":init", objects, "object")
+    c.functions = dc.functions
+    for term, value in problem.function_values:
+        c.check_function_term(term, {}, ":init", objects, "object")
     if problem.goal is not None:
         c.check_formula(problem.goal, {}, ":goal", objects, "object")
-    if problem.metric is not None:
+    if problem.metric is not None and not problem.metric.reward:
         has_costs = ("action-costs" in expand(domain.requirements)
                      or any(_uses_costs(a.effect) for a in domain.actions))
         if not has_costs:
             raise c.error("the metric minimizes (total-cost), but the domain has no action costs",
                           problem.metric.span, "add :action-costs and (increase (total-cost) k) "
                                                "effects to the domain, or remove the metric")
+    if problem.goal_reward is not None:
+        costs = any(_uses_costs(a.effect) for a in domain.actions)
+        c.warn(f"symsg reads PPDDL rewards as costs: the goal reward "
+               f"{format_number(problem.goal_reward)} is not used", c.name_span(problem.span, ":goal-reward"),
+               "the task is to reach the goal; the default objective is " +
+               ("rmin, the least expected reward lost until the goal" if costs else
+                "pmax (no action loses reward)") + " (docs/pddl.md)")
+    c.unsupported_requirements(problem.requirements, problem.span)
     c.requirement_warnings(tuple(domain.requirements) + tuple(problem.requirements))
     return warnings + c.warnings

@@ -137,7 +137,8 @@ def effect_sexp(e: A.Effect) -> Sexp:
             out.append(effect_sexp(b.effect))
         return out
     if isinstance(e, A.IncreaseEffect):
-        return ["increase", [e.function], format_number(e.amount)]
+        amount = _atom(e.amount_function) if e.amount_function is not None else format_number(e.amount)
+        return ["increase", [e.function], amount]
     raise TypeError(f"not an effect: {e!r}")
 
 
@@ -173,8 +174,9 @@ def format_domain(domain: A.Domain) -> str:
     parts = [f"(define (domain {domain.name})"]
     if domain.requirements:
         parts.append(_section(":requirements", [":" + r for r in domain.requirements]))
-    if domain.types:
-        entries = tuple(A.TypedName(t.name, t.parents) for t in domain.types)
+    declared = tuple(t for t in domain.types if not t.implicit)
+    if declared:
+        entries = tuple(A.TypedName(t.name, t.parents) for t in declared)
         parts.append(_section(":types", _typed(entries, False)))
     if domain.constants:
         parts.append(_section(":constants", _typed(domain.constants, False)))
@@ -208,9 +210,12 @@ def format_problem(problem: A.Problem) -> str:
         parts.append(_section(":requirements", [":" + r for r in problem.requirements]))
     if problem.objects:
         parts.append(_section(":objects", _typed(problem.objects, False)))
-    parts.append(_section(":init", [_flat(_atom(a)) for a in problem.init]))
+    parts.append(_section(":init", [_flat(_atom(a)) for a in problem.init] +
+                          [_flat(["=", _atom(t), format_number(v)]) for t, v in problem.function_values]))
     if problem.goal is not None:
         parts.append("  (:goal " + _pretty(formula_sexp(problem.goal), 4) + ")")
+    if problem.goal_reward is not None:
+        parts.append(f"  (:goal-reward {format_number(problem.goal_reward)})")
     if problem.metric is not None:
         parts.append(f"  (:metric {problem.metric.direction} ({problem.metric.function}))")
     if problem.turns is not None:

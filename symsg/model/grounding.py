@@ -13,7 +13,9 @@
    enabled; the others are dropped and unreachable atoms become false.
 
 The agent parameter (MA-PDDL ``:agent ?a - T``) is the first argument of every
-ground action; its declared type decides the player (robot or human).
+ground action; its declared type decides the player (robot or human). In a
+domain where no action has an agent (classical PDDL, IPPC PPDDL) the robot
+owns every action and the ground actions' arguments are the parameters alone.
 """
 
 from __future__ import annotations
@@ -79,11 +81,19 @@ def effect_predicates(domain: ast.Domain) -> frozenset[str]:
     return frozenset(out)
 
 
-def player_of(action: ast.ActionDecl, universe: Universe) -> int:
-    """Robot or human, from the declared type of the action's agent."""
+def single_agent(domain: ast.Domain) -> bool:
+    """No action has an ``:agent``: a single-agent (MDP) domain whose actions are the robot's."""
+    return all(a.agent is None for a in domain.actions)
+
+
+def player_of(action: ast.ActionDecl, universe: Universe, single: bool = False) -> int:
+    """Robot or human, from the declared type of the action's agent (robot if ``single``)."""
     if action.agent is None:
+        if single:
+            return ROBOT
         raise _error(f"action '{action.name}' has no agent", action,
-                     "add `:agent ?r - robot` (or `- human`) to say which player performs it")
+                     "add `:agent ?r - robot` (or `- human`) to say which player performs it, "
+                     "or remove every action's agent (then the robot owns them all)")
     players = set()
     for t in action.agent.types:
         if universe.is_subtype(t, "robot"):
@@ -104,8 +114,9 @@ class _Grounder:
     """Instantiates formulas and effects under a binding of variables to objects."""
 
     def __init__(self, domain: ast.Domain, universe: Universe, static_preds: frozenset[str],
-                 static_true: frozenset[AtomText]):
+                 static_true: frozenset[AtomText], function_values: dict | None = None):
         self.universe = universe
+        self.function_values: dict[AtomText, Fraction] = function_values or {}
         self.static_preds = static_preds
         self.static_true = static_true
         self.objects = set(universe.objects)
@@ -225,9 +236,16 @@ class _Grounder:
                 raise _error("conditional costs are not supported", e,
                              "put `(increase (total-cost) k)` at the top level of the effect "
                              "(not inside when, forall or probabilistic)")
-            if e.amount < 0:
-                raise _error(f"negative cost {e.amount}", e)
-            costs.append(Fraction(e.amount))
+            amount = Fraction(e.amount)
+            if e.amount_function is not None:     # IPC 2008: a static function's value
+                text = self._fluent(e.amount_function, binding)
+                if text not in self.function_values:
+                    costs.append(None)            # undefined: the action is not applicable
+                    return GNOOP
+                amount = self.function_values[text]
+            if amount < 0:
+                raise _error(f"negative cost {amount}", e)
+            costs.append(amount)
             return GNOOP
         raise TypeError(f"not a PDDL effect: {e!r}")
 
@@ -285,12 +303,16 @@ def instantiate(domain: ast.Domain, problem: ast.Problem, universe: Universe) ->
     init_texts = [atom_text(a.predicate, (t.name for t in a.args)) for a in problem.init]
     static_true = frozenset(t for a, t in zip(problem.init, init_texts) if a.predicate in static_preds)
     init = frozenset(t for a, t in zip(problem.init, init_texts) if a.predicate not in static_preds)
-    g = _Grounder(domain, universe, static_preds, static_true)
+    values = {atom_text(t.predicate, (a.name for a in t.args)): Fraction(v)
+              for t, v in getattr(problem, "function_values", ())}
+    g = _Grounder(domain, universe, static_preds, static_true, values)
+    undefined = 0
     facts = g.facts                                  # static facts, each once
     actions: list[GroundAction] = []
+    single = single_agent(domain)
     for schema in domain.actions:
-        player = player_of(schema, universe)
-        params = (schema.agent,) + tuple(schema.parameters)
+        player = player_of(schema, universe, single)
+        params = ((schema.agent,) if schema.agent is not None else ()) + tuple(schema.parameters)
         names = [p.name for p in params]
         if len(set(names)) != len(names):
             raise _error(f"action '{schema.name}' has two parameters with the same name", schema)
@@ -307,8 +329,14 @@ def instantiate(domain: ast.Domain, problem: ast.Problem, universe: Universe) ->
                     continue
                 costs: list[Fraction] = []
                 eff = GNOOP if schema.effect is None else g.effect(schema.effect, binding, True, costs)
+                if None in costs:
+                    # PDDL 2.1: an action whose cost function has no value is not applicable
+                    undefined += 1
+                    continue
                 actions.append(GroundAction(schema.name, tuple(binding[n] for n in names), player,
                                             pre, eff, sum(costs, Fraction(0)), schema.span))
+    if undefined:
+        log.info("%d ground actions dropped: their cost function has no value in :init", undefined)
     instantiated = len(actions)
     log.info("instantiated %d ground actions from %d schemas (%d static predicates)",
              instantiated, len(domain.actions), len(static_preds))
