@@ -30,13 +30,12 @@ import numpy as np
 from symsg.progress import report
 
 from symsg.errors import MemoryLimit, ModelError, TimeLimit
-from symsg.model.ir import And, Eq, Expr, Game, Not, Or
+from symsg.model.ir import DEADLOCK, And, Eq, Expr, Game, Not, Or
 from symsg.explicit.csr import concat_ranges, index_dtype, merge_sorted, unique_sorted
 
 log = logging.getLogger(__name__)
 
 DEADLOCK_ACTION = -1            # choice_action of a deadlock self-loop
-DEADLOCK_NAME = "<deadlock>"
 _DENSE_LIMIT = 1 << 26          # radix products up to this use a dense visited bitmap
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
@@ -194,7 +193,7 @@ class GameGraph:
 
     def action_name(self, choice: int) -> str:
         a = int(self.choice_action[choice])
-        return DEADLOCK_NAME if a == DEADLOCK_ACTION else self.game.actions[a].name
+        return DEADLOCK if a == DEADLOCK_ACTION else self.game.actions[a].name
 
     def choice_costs(self) -> np.ndarray:
         costs = np.array([a.cost for a in self.game.actions] + [0.0], dtype=np.float64)
@@ -424,7 +423,6 @@ def build_game_graph(game: Game, *, deadline: float | None = None,
         raise ModelError(f"ill-formed game: {exc}") from None
     radix, strides, space = _strides(game)
     actions = game.actions
-    num_actions = len(actions)
     guards = [compile_expr(a.guard) for a in actions]
     interner = None
     if strides is None:
