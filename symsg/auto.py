@@ -48,7 +48,7 @@ from symsg.errors import MemoryLimit, ResourceLimit
 from symsg.model import ir
 from symsg.model.solution import Result, check_objective
 from symsg.symbolic import engine as sym_engine
-from symsg.symbolic.hybrid import Pipeline, available_memory
+from symsg.symbolic.hybrid import Pipeline, available_memory, fits_in_codes
 
 log = logging.getLogger(__name__)
 
@@ -113,6 +113,11 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
         explicit_step = ns * 1e-9 * num * per_state
         measured = {"maybe_states": num, "hybrid_bytes_estimate": need, "memory_budget": budget,
                     "explicit_ns_per_transition": ns, "explicit_step_s_estimate": explicit_step}
+        if not fits_in_codes(game):
+            reason = ("the product's states have no 64-bit code (the variables' domains are "
+                      "too large): the hybrid engine cannot enumerate them")
+            return _symbolic(pipe, st, reason, measured, None, 0, epsilon=epsilon, sound=sound,
+                             max_iterations=max_iterations, check_strategy=check_strategy)
         if need > budget:
             reason = (f"the {num} undecided states need ~{need >> 20} MiB as arrays, over the "
                       f"budget of {budget >> 20} MiB")

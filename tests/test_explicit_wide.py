@@ -50,3 +50,21 @@ def test_65_boolean_variables_are_solved():
     res = Game(wide, "explicit").solve("pmax")
     assert res.value == pytest.approx(0.9 ** 14, abs=1e-6)
     assert res.value == pytest.approx(Game(narrow, "explicit").solve("pmax").value, abs=1e-9)
+
+
+def test_wide_games_never_crash_the_other_engines():
+    """The hybrid engine's 64-bit codes cannot number these states: it refuses them by
+    name (an input error, not a crash), and auto, made to skip the explicit engine,
+    finishes symbolically with the same certified value."""
+    from symsg import auto
+    from symsg.errors import ModelError
+    from symsg.symbolic import hybrid
+
+    wide = _chain(50)
+    with pytest.raises(ModelError, match="64 bits"):
+        hybrid.solve(wide, "pmax", sound=True)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(auto, "EXPLICIT_STATES", 0)
+        res = auto.solve(wide, "pmax", sound=True)
+    assert res.engine == "auto(symbolic)" and res.certified
+    assert res.lower - 1e-9 <= 0.9 ** 14 <= res.upper + 1e-9

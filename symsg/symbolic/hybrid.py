@@ -30,6 +30,7 @@ symbolically and decide, after measuring, which engine finishes.
 from __future__ import annotations
 
 import logging
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Iterator
@@ -283,13 +284,12 @@ class MaybeSpace:
     @classmethod
     def from_add(cls, ctx: Context, maybe) -> "MaybeSpace":
         game, enc = ctx.game, ctx.enc
-        radix = np.array([v.size for v in game.variables], dtype=np.int64)
-        strides = _strides_of(radix)
         nq = game.automaton.num_states
-        total = int(np.prod([float(r) for r in radix])) * nq
-        if total >= 2 ** 62:
+        if not fits_in_codes(game):
             raise ModelError("the hybrid engine encodes product states in 64 bits, but the "
                              "variable domains are too large; use the symbolic engine")
+        radix = np.array([v.size for v in game.variables], dtype=np.int64)
+        strides = _strides_of(radix)
         variables, weights = [], []
         for i, b in enumerate(enc.bits):
             w = enc.nbits[i]
@@ -342,6 +342,11 @@ class MaybeSpace:
             cols, q = self.columns(self.codes[lo:lo + CHUNK])
             out[lo:lo + CHUNK] = dd_evaluate(ctx, nodes, cols, q)
         return out
+
+
+def fits_in_codes(game: ir.Game) -> bool:
+    """Whether every product state has a mixed-radix code below 2^62 (exact integers)."""
+    return math.prod(v.size for v in game.variables) * game.automaton.num_states < 2 ** 62
 
 
 def _strides_of(radix: np.ndarray) -> np.ndarray:
