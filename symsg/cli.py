@@ -382,6 +382,8 @@ def _print_result(res, out: dict, problem, total: float, strategy_written) -> No
     print(f"  game: {_count(out['states'])} states, {_count(out['choices'])} choices, "
           f"{_count(out['transitions'])} transitions, {_count(out['deadlocks'])} deadlocks; "
           f"product: {_count(out['product_states'])} states")
+    if tuple(res.stats.get("players") or ()) == ("robot",):
+        print("  players: robot only (a single-agent domain: the game is an MDP)")
     phases = {k: v for k, v in res.time_s.items() if isinstance(v, (int, float))}
     ordered = [k for k in PHASE_ORDER if k in phases] + [k for k in phases if k not in PHASE_ORDER]
     times = ", ".join(f"{k} {phases[k]:.3f}s" for k in ordered)
@@ -392,6 +394,14 @@ def _print_result(res, out: dict, problem, total: float, strategy_written) -> No
         print(f"  engine choice: {choice['reason']}")
     if strategy_written:
         print(f"  strategy written to {strategy_written}")
+
+
+def _task_size(aut) -> str:
+    """``a DFA of N states``, or the parts of a composed task (never their product)."""
+    if not aut.parts:
+        return f"a DFA of {_count(aut.num_states)} states"
+    sizes = " x ".join(_count(p.num_states) for p in aut.parts)
+    return f"{len(aut.parts)} composed DFAs of {sizes} states"
 
 
 def cmd_info(args) -> int:
@@ -418,8 +428,10 @@ def cmd_info(args) -> int:
     print(f"{problem.problem.name}: {_count(stats.get('states'))} states, "
           f"{_count(stats.get('choices'))} choices, {_count(stats.get('transitions'))} transitions, "
           f"{_count(stats.get('deadlocks'))} deadlocks")
-    print(f"  product with the task's DFA ({_count(ir.automaton.num_states)} states): "
+    print(f"  product with the task ({_task_size(ir.automaton)}): "
           f"{_count(stats.get('product_states'))} states")
+    if tuple(ir.players) == ("robot",):
+        print("  players: robot only (a single-agent domain: the game is an MDP)")
     print(f"  {_count(len(ir.actions))} ground actions; {len(enc)} variables, "
           f"{sum(e['bits'] for e in enc)} bits:")
     for e in enc:
