@@ -212,17 +212,6 @@ class Effect:
             return self.enc.zero if out is None else out
         return (states & self.relation).or_abstract(self._cur_vars).permute(self.swap)
 
-    def same_successor(self, other: "Effect"):
-        """0/1 ADD over the pre-state: this effect and ``other`` give the same successor."""
-        enc = self.enc
-        f = enc.one
-        for var in sorted(set(self.vars) | set(other.vars)):
-            eqv = enc.zero
-            for val in range(enc.game.variables[var].size):
-                eqv = eqv | (self.new_value(var, val) & other.new_value(var, val))
-            f = f & eqv
-        return f
-
 
 @dataclass
 class Group:
@@ -275,17 +264,38 @@ class Group:
         return f
 
     def distinct_successors(self, enc: Encoding):
-        """ADD over the pre-state: the number of distinct successors of one choice."""
+        """ADD over the pre-state: the number of distinct successors of one choice.
+
+        Outcomes differ only in the variables they change, so this counts, per
+        pre-state, the distinct new values of those variables: the successor relations
+        of all outcomes (unchanged variables kept equal) are disjoined and summed over
+        the primed bits, one operation per outcome (comparing outcomes pairwise was
+        quadratic in their number, and IPPC-style ``forall`` effects have hundreds)."""
         if self._distinct is None:
             effs = [e for _, e in self.outcomes]
-            total = enc.zero
-            for j, ej in enumerate(effs):
-                new = enc.one
-                for ei in effs[:j]:
-                    new = new & ~ej.same_successor(ei)
-                total = total + new
-            self._distinct = total
+            changed = sorted({v for e in effs for v in e.vars})
+            if len(effs) == 1 or not changed:
+                self._distinct = enc.one * 1.0
+            else:
+                union = enc.zero
+                for e in effs:
+                    union = union | _successor_relation(enc, e, changed)
+                nxt = [i for v in changed for i in enc.bits[v].nxt]
+                self._distinct = (union * 1.0).sum_abstract(enc.vars(nxt))
         return self._distinct
+
+
+def _successor_relation(enc: Encoding, e: Effect, variables: list[int]):
+    """0/1 ADD over current and primed bits of ``variables``: ``e``'s successor (a
+    variable ``e`` leaves alone keeps its value)."""
+    rel = enc.one
+    for var in variables:
+        part = enc.zero
+        for val in range(enc.game.variables[var].size):
+            now = e.new_value(var, val) if var in e.vars else enc.eq(var, val)
+            part = part | (now & enc.eq(var, val, primed=True))
+        rel = rel & part
+    return rel
 
 
 def _shape(g: Group) -> tuple:
