@@ -19,8 +19,7 @@ number of states. Then, for the numerical phase:
    against ``max_memory`` or half of the memory available): symbolic;
 3. otherwise a short symbolic probe (the engine's chained sweeps from the same
    start, at most :data:`PROBE_ITERATIONS` sweeps and a time share) measures the
-   value ADD: if it stays small (at most 1/:data:`COMPRESSION` of the maybe
-   states, growing by at most :data:`GROWTH` over the second half of the probe)
+   value ADD: if it is small (at most 1/:data:`COMPRESSION` of the maybe states)
    and a sweep costs no more than the :data:`JACOBI_PER_SWEEP` explicit steps it
    replaces, the symbolic engine continues from the probe's iterate;
    otherwise the hybrid engine enumerates the maybe states and continues
@@ -57,7 +56,6 @@ PROBE_ITERATIONS = 16        # symbolic steps measured before choosing
 PROBE_SHARE = 0.25           # ... taking at most this share of the time spent so far
 PROBE_MIN_S = 0.5            # ... or this many seconds, whichever is larger
 COMPRESSION = 16             # value ADD "small": nodes <= maybe states / COMPRESSION
-GROWTH = 1.5                 # ... and nodes grew by at most this factor over the probe's 2nd half
 NS_PER_TRANSITION = 25.0     # explicit Bellman step cost per transition, quiet machine
 #: Jacobi steps of the explicit engine that one chained symbolic sweep replaces: on
 #: pickplace-lost a 1e-6 certified interval takes ~545 explicit iterations and ~55 sweeps
@@ -148,7 +146,10 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             reason = f"symbolic iteration converged within the {done}-iteration probe"
             return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
                              max_iterations=max_iterations, check_strategy=check_strategy)
-        small = nodes[-1] * COMPRESSION <= num and growth <= GROWTH
+        # the ADD's growth during the first sweeps is reported but does not decide: chained,
+        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost 5 x 8:
+        # 719, 2,152, 5,497, 8,948, 9,701, 6,584 nodes in the first six sweeps)
+        small = nodes[-1] * COMPRESSION <= num
         cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
         if small and cheap:
             reason = (f"the value ADD stays small ({nodes[-1]} nodes for {num} undecided "

@@ -1,7 +1,7 @@
 """The automatic engine choice: every path it can take gives the explicit engine's answer.
 
 The choice itself is steered by monkeypatching the thresholds of ``symsg.auto``
-(compression, growth, step cost, memory), so that each path (decided,
+(compression, step cost, memory), so that each path (decided,
 converged in the probe, symbolic after the probe, hybrid, out of memory ->
 symbolic) runs on shipped examples and on random games, and is checked
 against the explicit engine (an independent implementation).
@@ -34,7 +34,7 @@ PATHS = {
     "default": {},
     "explicit": {"EXPLICIT_STATES": 10 ** 18},
     "probe": {"EXPLICIT_STATES": 0},
-    "symbolic": {"COMPRESSION": 1e-12, "GROWTH": 1e12, "NS_PER_TRANSITION": 1e12,
+    "symbolic": {"COMPRESSION": 1e-12, "NS_PER_TRANSITION": 1e12,
                  "PROBE_ITERATIONS": 2, "EXPLICIT_STATES": 0},
     "hybrid": {"COMPRESSION": 1e12, "PROBE_ITERATIONS": 2, "EXPLICIT_STATES": 0},
     "memory": {"MEMORY_SHARE": 0.0, "EXPLICIT_STATES": 0},
