@@ -226,6 +226,7 @@ def test_interactive_simulation_through_a_pseudo_terminal(tmp_path):
 
 
 @needs_pipeline
+@pytest.mark.slow      # ~50 s: tic-tac-toe's full JSON listing; test_strategy_files covers dd
 def test_dd_strategy_file_gives_the_same_choices_as_the_json_listing(tmp_path):
     from symsg.api import load
     from symsg.io.strategy_file import load_strategy

@@ -108,7 +108,8 @@ def test_absorbing_noops_changes_nothing_on_random_games(case):
             assert parts and all(c != ir.TRUE for _, c in parts)
 
 
-@pytest.mark.parametrize("scenario", ["1to1", "prob", "lost"])
+@pytest.mark.parametrize("scenario", ["1to1", pytest.param("prob", marks=pytest.mark.slow),
+                                      "lost"])
 def test_merging_changes_nothing_on_pickplace(scenario):
     game = pickplace_game(3, 6, scenario)
     sound = scenario == "lost"
