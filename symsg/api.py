@@ -32,7 +32,7 @@ from symsg.resources import examples_dir
 
 log = logging.getLogger(__name__)
 
-#: engines by name -> module implementing ``solve`` and ``model_stats`` (COMMON engine interface)
+#: engines by name -> module implementing ``solve`` and ``model_stats`` (the interface: symsg.model.solution)
 ENGINES = {
     "symbolic": "symsg.symbolic",
     "explicit": "symsg.explicit",

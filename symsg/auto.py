@@ -74,7 +74,7 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
           timeout: float | None = None, max_memory: int | None = None,
           max_iterations: int = 1_000_000, order: str = sym_engine.DEFAULT_ORDER,
           check_strategy: bool = False) -> Result:
-    """Solve ``game`` choosing the engine per phase (module docstring); COMMON interface."""
+    """Solve ``game`` choosing the engine per phase (module docstring); the engine interface."""
     objective = check_objective(objective)
     t_start = time.perf_counter()
     bound = math.prod(float(v.size) for v in game.variables) * game.automaton.num_states

@@ -1,6 +1,6 @@
 """Test helpers: small IR games (hand-built and random) and brute-force oracles.
 
-Stable API (other helpers' tests may import it):
+Stable API (tests across files import it):
 
 * ``explicit_game(owners, moves, targets, initial=0, name="tiny") -> Game``: an IR
   game from an explicit graph. ``owners[i]`` is 0 (robot) or 1 (human);

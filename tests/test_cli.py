@@ -267,7 +267,7 @@ def test_timeout_exits_3_with_the_current_bounds(tmp_path):
 
 
 @needs_pipeline
-# symbolic: the manager starts at ~10 MiB; this solve peaks just under 20 MiB (session 5)
+# symbolic: the manager starts at ~10 MiB; this solve peaks just under 20 MiB
 @pytest.mark.parametrize("engine,limit", [("symbolic", "12M"), ("explicit", "1M")])
 def test_memory_limit_exits_3_with_a_message(tmp_path, engine, limit):
     gen = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "generate.py"), "pickplace",

@@ -82,7 +82,7 @@ def test_pickplace_lost_reference_size_3x11():
 
 @functools.cache
 def _ttt_values(label: str, robot_max: bool) -> tuple[R.Explored, tuple[float, ...]]:
-    """The reference tic-tac-toe game and the value of F label (computed once per session)."""
+    """The reference tic-tac-toe game and the value of F label (computed once per test run)."""
     ex = R.explore(R.tictactoe())
     return ex, tuple(R.reach_values(ex, lambda s: label in ex.model.labels(s), robot_max=robot_max))
 

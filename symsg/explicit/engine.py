@@ -5,7 +5,7 @@
 the qualitative precomputation (:mod:`~symsg.explicit.qualitative`), numerical
 iteration on the undecided states only (:mod:`~symsg.explicit.iteration`) and
 strategy extraction (:mod:`~symsg.explicit.strategy`), timing each phase.
-Objectives follow COMMON.md: pmax/pmin (robot maximises/minimises the
+Objectives (docs/semantics.md): pmax/pmin (robot maximises/minimises the
 probability of acceptance), rmin/rmax (expected cost until acceptance, +inf
 where acceptance is not almost sure for the player who needs it). A play that
 never accepts costs +inf, so a zero-cost cycle is not free for the player who

@@ -1,8 +1,15 @@
 """What an engine returns: values, bounds, statistics and the robot's strategy.
 
 Engine-neutral, so that the CLI, the exporters and the cross-check tests treat
-every engine alike. An engine module exposes ``solve(game, objective, *,
-epsilon, sound, ...) -> Result`` and ``build_stats(game) -> dict``.
+every engine alike. The engine interface: an engine module (``symsg.explicit``,
+``symsg.symbolic``, ``symsg.symbolic.hybrid``, ``symsg.auto``; ``symsg.api.ENGINES``)
+exposes
+
+* ``solve(game, objective, *, epsilon, sound, timeout, max_memory, max_iterations,
+  check_strategy) -> Result``: every option has the same meaning and default in every
+  engine (``check_strategy`` off; ``sound`` off at this level, on in ``Game.solve``);
+* ``model_stats(game, *, timeout, max_memory) -> dict``: states, choices, transitions,
+  deadlocks and product states of the reachable game, without solving.
 """
 
 from __future__ import annotations

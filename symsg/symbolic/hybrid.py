@@ -671,7 +671,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
           timeout: float | None = None, max_memory: int | None = None,
           max_iterations: int = 1_000_000, order: str = sym_engine.DEFAULT_ORDER,
           check_strategy: bool = False) -> Result:
-    """Solve with the hybrid engine (module docstring); the COMMON engine interface.
+    """Solve with the hybrid engine (module docstring); the engine interface of
+    ``symsg.model.solution``.
 
     ``check_strategy`` also solves the undecided part with the robot's strategy fixed and
     reports that value as ``stats["strategy_value"]`` (off by default: it costs about as
