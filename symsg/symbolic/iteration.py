@@ -354,6 +354,8 @@ class _Deflation:
 #: DEFLATE_EVERY-th: deflation is sound at any frequency, and on pickplace-lost deflating
 #: every 5th sweep took as many sweeps as deflating every one, at a quarter of its cost
 DEFLATE_EVERY = 4
+#: ... and sweeps the upper bound at least every UPPER_EVERY-th sweep
+UPPER_EVERY = 4
 
 
 def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
@@ -371,6 +373,7 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
     deflate = _Deflation(ctx, guards, maxer, maybe)
     lower, upper = v, m.ite(maybe, m.const(cap), v)
     it = 0
+    moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
     while True:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
         if up - lo <= eps:
@@ -381,15 +384,23 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
         it += 1
         ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
         new_lower = sweep(lower)
-        new_upper = down(upper)
-        deflated = it < DEFLATE_EVERY or it % DEFLATE_EVERY == 0
-        if deflated:
-            new_upper = deflate(new_lower, new_upper, it)
-        if deflated and new_lower == lower and new_upper == upper and it > deflate.next // 2:
+        # the upper bound usually settles first (pickplace-lost: within a few sweeps of
+        # the value while the lower one is still 1e-4 below), and its sweep and deflation
+        # cost about as much as the lower sweep: it is swept while it moves at least as
+        # much as the lower bound, and every UPPER_EVERY-th sweep regardless
+        new_upper = upper
+        if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0:
+            new_upper = down(upper)
+            if it < DEFLATE_EVERY or it % DEFLATE_EVERY == 0:
+                new_upper = deflate(new_lower, new_upper, it)
+        if it % UPPER_EVERY == 0 and new_lower == lower and new_upper == upper \
+                and it > deflate.next // 2:
             log.info("interval iteration: bounds stationary at [%g, %g]; not certified", lo, up)
             return lower, upper, it, False
         if sweep.mode != "jacobi":
             refine_grid(ctx, sweep, lower, new_lower)
+        moved = [ctx.value_at_initial(new_lower) - lo,
+                 up - ctx.value_at_initial(new_upper) if new_upper is not upper else moved[1]]
         lower, upper = new_lower, new_upper
 
 
