@@ -266,6 +266,29 @@ def scaling_sound_table() -> str:
                   "sweeps plain / sound", "plain (s)", "certified (s)", "ratio"], out)
 
 
+def auto_choice_table() -> str:
+    """auto against every engine: its wall time over the fastest engine's."""
+    rows = (read("auto-choice") or []) + [r for r in (read("certified") or [])
+                                          if r.get("mode") == "sound"]
+    if not rows:
+        return missing("python benchmarks/run.py tictactoe --engines "
+                       "auto,explicit,symbolic,hybrid --out auto-choice")
+    idx: dict = {}
+    for r in rows:
+        if r.get("status") == "ok":
+            idx.setdefault((r["instance"], r["task"]), {})[r["engine"]] = r
+    out = []
+    for (inst, task), per in idx.items():
+        if "auto" not in per or len(per) < 2:
+            continue
+        times = {e: float(r["time_total_s"]) for e, r in per.items()}
+        best = min((t, e) for e, t in times.items() if e != "auto")
+        out.append([inst, task, num(per["auto"].get("states")), secs(times["auto"]),
+                    f"{best[1]} {secs(best[0])}", f"{times['auto'] / best[0]:.2f}"])
+    return table(["instance", "task", "states", "auto (s)", "fastest other engine (s)",
+                  "auto / fastest"], out)
+
+
 def tictactoe_table() -> str:
     rows = read("tictactoe")
     if rows is None:
@@ -421,6 +444,7 @@ def hybrid_table() -> str:
 
 TABLES = {
     "certified": certified_table,
+    "auto-choice": auto_choice_table,
     "scaling-sound": scaling_sound_table,
     "pickplace-paper": lambda: pickplace_table(PAPER_SIZES, True),
     "pickplace-beyond": pickplace_beyond_table,
