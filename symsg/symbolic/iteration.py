@@ -272,7 +272,28 @@ class UpperSweeps:
         return start.min(-((-u).round_down(s.grid)))      # rounded up, as the lower down
 
 
-class _Deflation:
+class _EndComponentBound:
+    """What :class:`_Deflation` and :class:`_Inflation` share: the end-component region
+    ``z``, its exits and staying choices, recomputed from the bound that decides the
+    opponent's optimal choices at iterations 1, 2, 4, 8, ... (they settle)."""
+
+    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
+        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
+        self.next = 1
+        self.z = ctx.enc.zero
+        self.exits: list = []
+        self.stay: list = []
+
+    def _refresh(self, bound, it: int) -> None:
+        if it >= self.next:
+            self._recompute(bound)
+            self.next = 2 * it
+
+    def _recompute(self, bound) -> None:
+        raise NotImplementedError
+
+
+class _Deflation(_EndComponentBound):
     """Lower the upper bound on end components (Kelmendi, Kraemer, Kretinsky, Weininger,
     "Value Iteration for Simple Stochastic Games", CAV 2018).
 
@@ -290,13 +311,6 @@ class _Deflation:
     iterations 1, 2, 4, 8, ... (the optimal choices settle). The dual of
     :class:`_Inflation`.
     """
-
-    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
-        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
-        self.next = 1
-        self.z = ctx.enc.zero
-        self.exits: list = []
-        self.stay: list = []
 
     def _recompute(self, lower):
         ctx = self.ctx
@@ -319,9 +333,7 @@ class _Deflation:
 
     def __call__(self, lower, upper, it: int):
         ctx, m = self.ctx, self.ctx.m
-        if it >= self.next:
-            self._recompute(lower)
-            self.next = 2 * it
+        self._refresh(lower, it)
         if self.z == ctx.enc.zero:
             return upper
         ninf, inf = m.const(-INF), m.const(INF)
@@ -457,7 +469,7 @@ def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: flo
 PROPER_RETRIES = 8
 
 
-class _Inflation:
+class _Inflation(_EndComponentBound):
     """Raise the lower bound on zero-cost end components (the dual of deflation).
 
     Restrict the cost maximiser to its zero-cost choices that are optimal for the
@@ -475,13 +487,6 @@ class _Inflation:
     choices (within ``tol`` of ``B(upper)``) are recomputed at iterations 1, 2, 4,
     8, ... (the optimal choices settle).
     """
-
-    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
-        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
-        self.next = 1
-        self.z = ctx.enc.zero
-        self.exits: list = []
-        self.stay: list = []
 
     def _recompute(self, upper):
         ctx = self.ctx
@@ -509,9 +514,7 @@ class _Inflation:
 
     def __call__(self, lower, upper, it: int):
         m = self.ctx.m
-        if it >= self.next:
-            self._recompute(upper)
-            self.next = 2 * it
+        self._refresh(upper, it)
         if self.z == self.ctx.enc.zero or not self.exits:
             return lower
         u = self.ctx.step.back(lower)
