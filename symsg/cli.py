@@ -78,36 +78,27 @@ def _size_arg(text: str) -> str:
     return text
 
 
-def _positive_int(text: str) -> int:
-    """argparse type of counts such as --runs: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not '{text}'")
-    return value
+def _checked(convert, ok, expected: str):
+    """An argparse type: ``convert(text)`` if that works and ``ok`` holds, else the
+    usage error "<expected>, not '<text>'"."""
+    def parse(text: str):
+        try:
+            value = convert(text)
+        except ValueError:
+            value = None
+        if value is None or not ok(value):
+            raise argparse.ArgumentTypeError(f"{expected}, not '{text}'")
+        return value
+    return parse
 
 
-def _seconds_arg(text: str) -> float:
-    """argparse type of --timeout: a positive, finite number of seconds."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, not '{text}'")
-    return value
-
-
-def _epsilon(text: str) -> float:
-    try:
-        x = float(text)
-    except ValueError:
-        x = math.nan
-    if not 0.0 < x < 1.0:       # also refuses nan and inf
-        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), not '{text}'")
-    return x
+#: counts such as --runs: an integer >= 1
+_positive_int = _checked(int, lambda n: n >= 1, "expected a whole number >= 1")
+#: --timeout: a positive, finite number of seconds
+_seconds_arg = _checked(float, lambda x: math.isfinite(x) and x > 0,
+                        "expected a positive number of seconds")
+#: --epsilon: in (0, 1), which also refuses nan and inf
+_epsilon = _checked(float, lambda x: 0.0 < x < 1.0, "must be a number in (0, 1)")
 
 
 def peak_rss_mb() -> float:
