@@ -686,6 +686,12 @@ def _handled(argv: list[str], state: dict) -> int:
             return limit(MemoryLimit(f"memory limit of {cap / 2**20:.0f} MiB reached (a "
                                      "library could not be loaded)"))
         return _internal(e, debug)
+    except SystemError as e:
+        cap = state.get("max_memory")
+        if cap:   # a C extension whose allocation failed under the cap without MemoryError
+            return limit(MemoryLimit(f"memory limit of {cap / 2**20:.0f} MiB reached (an "
+                                     f"extension failed: {e})"))
+        return _internal(e, debug)
     except (KeyboardInterrupt, BrokenPipeError):
         raise
     except SymsgError as e:

@@ -115,3 +115,20 @@ def test_the_time_limit_covers_parsing(monkeypatch, capsys):
     data = json.loads(out)
     assert data["limit"] == "time" and data["phase"] == "parse"
     assert "time limit" in err and "Traceback" not in err
+
+
+def test_a_failed_allocation_in_an_extension_under_the_cap_is_a_memory_limit(monkeypatch,
+                                                                            capsys):
+    """Under --max-memory an extension may fail an allocation without a MemoryError
+    (SystemError: error return without exception set): exit 3, not an internal error.
+    Without a cap a SystemError stays an internal error (exit 1)."""
+    import symsg.api
+
+    def failing(*args, **kwargs):
+        raise SystemError("error return without exception set")
+
+    monkeypatch.setattr(symsg.api, "load", failing)
+    assert cli.main(["solve", str(ARCH), "--max-memory", "500M"]) == 3
+    assert "memory limit of 500 MiB" in capsys.readouterr().err
+    assert cli.main(["solve", str(ARCH)]) == 1
+    assert "internal error: SystemError" in capsys.readouterr().err
