@@ -225,7 +225,7 @@ class Game:
         if value != value or value in (float("inf"), float("-inf")):
             value = str(value)
         write_strategy(self.ir, result.strategy, path, format, objective=result.objective,
-                       value=value, task=self.task)
+                       value=value, task=self.task, state_values=result.values)
 
     def load_strategy(self, path: str | os.PathLike):
         """A strategy saved by :meth:`save_strategy` (json or dd), with ``action(state, q)``;

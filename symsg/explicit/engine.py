@@ -31,7 +31,7 @@ from symsg.explicit.iteration import (cost_iteration, interval_iteration, sub_ga
                                       value_iteration, zero_cost_end_components)
 from symsg.explicit.qualitative import GraphIndex, almost_sure, attractor, prob1
 from symsg.explicit.statespace import ProductGraph, build_game_graph, build_product
-from symsg.explicit.strategy import ExplicitStrategy, extract, restrict_to
+from symsg.explicit.strategy import ExplicitStrategy, ProductValues, extract, restrict_to
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +46,7 @@ class ProductSolution:
     certified: bool
     decided: bool                      # initial state decided by the precomputation
     choice: np.ndarray | None
+    maybe: np.ndarray                  # the states the iteration solved (others decided exactly)
     counts: dict = field(default_factory=dict)
     time_s: dict = field(default_factory=dict)
 
@@ -132,7 +133,7 @@ def solve_product(product: ProductGraph, objective: str = "pmax", *, epsilon: fl
     times["strategy"] = time.perf_counter() - t
     certified = bool(decided or (sound and res.certified))
     return ProductSolution(res.lower, res.upper, res.iterations, certified, decided, choice,
-                           counts, times)
+                           maybe, counts, times)
 
 
 def _stats(graph, product) -> dict:
@@ -199,13 +200,27 @@ def solve(game: Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: 
                      strategy_bounds=[s_lo, s_up], strategy_certified=fixed.certified)
         time_s["check"] = time.perf_counter() - t
     stats["time_s"] = time_s
+    values = _state_values(product, sol, sound)
     log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, value, lo, up,
              sol.iterations)
     return Result(value=value, lower=lo, upper=up, objective=obj, engine="explicit",
                   certified=sol.certified, iterations=sol.iterations, stats=stats,
                   time_s=time_s,
                   strategy=ExplicitStrategy(product, ROBOT, sol.choice),
-                  counter_strategy=ExplicitStrategy(product, HUMAN, sol.choice))
+                  counter_strategy=ExplicitStrategy(product, HUMAN, sol.choice),
+                  values=values)
+
+
+def _state_values(product: ProductGraph, sol: ProductSolution, sound: bool) -> ProductValues:
+    """Every product state's bounds when certified: exact where decided, the interval
+    iterates where sound iteration ran; where it did not (the initial state was decided)
+    the undecided states' values are not computed. Uncertified: the estimate."""
+    if not sol.certified:
+        return ProductValues(product, sol.lower, sol.lower, False)
+    if sound and not sol.decided:
+        return ProductValues(product, sol.lower, sol.upper, True)
+    lower = np.where(sol.maybe, np.nan, sol.lower)
+    return ProductValues(product, lower, lower, True)
 
 
 def strategy_values(product: ProductGraph, objective: str, *, robot: np.ndarray | None = None,

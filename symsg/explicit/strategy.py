@@ -26,6 +26,7 @@ import numpy as np
 from symsg.explicit.csr import sorted_unique_first
 from symsg.model.ir import DEADLOCK
 from symsg.explicit.qualitative import GraphIndex, attractor
+from symsg.model.solution import StateValues
 
 
 def choice_values(graph, x: np.ndarray, costs: np.ndarray | None) -> np.ndarray:
@@ -115,6 +116,28 @@ class ExplicitStrategy:
     def __len__(self) -> int:
         p = self.product
         return int(((p.owner == self.player) & ~p.target).sum())
+
+
+class ProductValues(StateValues):
+    """Per-state values of the product (implements ``StateValues``): ``lower``/``upper``
+    indexed by product state, NaN where not computed."""
+
+    def __init__(self, product, lower: np.ndarray, upper: np.ndarray, certified: bool):
+        self.product = product
+        self.lower = lower
+        self.upper = upper
+        self.certified = certified
+
+    def bounds(self, cols, q):
+        n = len(q)
+        idx = np.full(n, -1, dtype=np.int64)
+        for j in range(n):
+            i = self.product.index_of(tuple(int(x) for x in cols[:, j]), int(q[j]))
+            idx[j] = -1 if i is None else i
+        found = idx >= 0
+        lo = np.where(found, self.lower[np.where(found, idx, 0)], np.nan)
+        up = np.where(found, self.upper[np.where(found, idx, 0)], np.nan)
+        return lo, up
 
 
 def restrict_to(product, robot: np.ndarray | None = None, human: np.ndarray | None = None):

@@ -6,8 +6,10 @@ The formats are documented for users in docs/strategy-format.md; in short:
   ``value``, ``variables``) and ``entries``, one per product state where the robot
   moves, has more than one enabled action and the task is not yet accepted:
   ``{"state": [value names in the order of "variables"], "q": automaton state,
-  "action": name}``. A robot state without an entry has exactly one enabled
-  action, which is what the strategy plays there.
+  "action": name, "lower": .., "upper": ..}``. A robot state without an entry has
+  exactly one enabled action, which is what the strategy plays there. The header's
+  ``state_values`` says whether the entries' values are certified ``bounds``
+  (``lower``/``upper``) or plain iteration's ``estimates`` (``value``).
 - ``symsg-strategy-dd/2``: the same header, and the choice ADD as node arrays
   (``var``, ``low``, ``high``, ``value``, ``root``; ``var = -1`` at a leaf), the
   binary encoding (the DD variable of each bit of each IR variable and of the
@@ -17,6 +19,8 @@ The formats are documented for users in docs/strategy-format.md; in short:
   over the diagram: the hybrid engine's explicitly solved states, or every
   robot state of an explicit strategy (whose diagram is then a constant). A
   symbolic strategy's file has the size of its diagram, not of the state space.
+  The values are diagrams too (``values``: ``lower``, ``upper``, ``known``), and
+  ``override_values`` one ``[lower, upper]`` per override.
 - DOT: a picture of a small strategy, not read back.
 
 ``task`` names what the strategy was computed for (problem, domain, spec, turn
@@ -101,15 +105,17 @@ def write_atomic(path: str | os.PathLike, chunks) -> None:
 
 
 def write_strategy(game: Game, strategy, path: str | os.PathLike, fmt: str = "json", *,
-                   objective: str, value, task: dict | None = None) -> None:
-    """Write ``strategy`` to ``path`` in ``fmt`` (json, dot or dd), atomically."""
+                   objective: str, value, task: dict | None = None, state_values=None) -> None:
+    """Write ``strategy`` to ``path`` in ``fmt`` (json, dot or dd), atomically; the JSON
+    listing records each entry's value from ``state_values`` (``StateValues``)."""
     if strategy is None:
         raise InputError("there is no strategy to write")
     if fmt == "json":
-        chunks = json_chunks(game, strategy, objective=objective, value=value, task=task)
+        chunks = json_chunks(game, strategy, objective=objective, value=value, task=task,
+                             state_values=state_values)
     elif fmt == "dd":
         chunks = [json.dumps(strategy_to_dd(game, strategy, objective=objective, value=value,
-                                            task=task))]
+                                            task=task, state_values=state_values))]
     elif fmt == "dot":
         chunks = [strategy_to_dot(game, strategy)]
     else:
@@ -137,8 +143,9 @@ def _choice_counter(game: Game):
     return count
 
 
-def json_entries(game: Game, strategy, block: int = 1 << 15):
-    """``(value names, q, action)`` of every state where the robot has a real choice."""
+def json_entries(game: Game, strategy, block: int = 1 << 15, state_values=None):
+    """``(value names, q, action, lower, upper)`` of every state where the robot has a real
+    choice; ``lower``/``upper`` from ``state_values`` (``StateValues``), NaN without."""
     import numpy as np
 
     count = _choice_counter(game)
@@ -148,9 +155,14 @@ def json_entries(game: Game, strategy, block: int = 1 << 15):
     def flush():
         cols = np.array([s for s, _, _ in batch], dtype=np.int64).T
         keep = count(cols) > 1
-        for (state, q, action), k in zip(batch, keep.tolist()):
-            if k:
-                yield [vals[x] for vals, x in zip(values, state)], int(q), action
+        sel = np.flatnonzero(keep)
+        lo = up = np.full(len(sel), np.nan)
+        if state_values is not None and len(sel):
+            qs = np.array([batch[i][1] for i in sel.tolist()], dtype=np.int64)
+            lo, up = state_values.bounds(cols[:, sel], qs)
+        for i, a, b in zip(sel.tolist(), lo.tolist(), up.tolist()):
+            state, q, action = batch[i]
+            yield [vals[x] for vals, x in zip(values, state)], int(q), action, a, b
         batch.clear()
 
     for item in strategy.items():
@@ -161,21 +173,42 @@ def json_entries(game: Game, strategy, block: int = 1 << 15):
         yield from flush()
 
 
-def json_chunks(game: Game, strategy, *, objective: str, value, task: dict | None = None):
+def _number(x: float):
+    """A JSON number, or ``"inf"`` (JSON has no infinity)."""
+    return x if x == x and abs(x) != float("inf") else str(x)
+
+
+def _entry(names, q: int, action: str, lo: float, up: float, certified: bool) -> dict:
+    e = {"state": names, "q": q, "action": action}
+    if lo == lo and up == up:                     # NaN: the engine did not compute it
+        if certified:
+            e["lower"], e["upper"] = _number(lo), _number(up)
+        else:
+            e["value"] = _number(lo)
+    return e
+
+
+def json_chunks(game: Game, strategy, *, objective: str, value, task: dict | None = None,
+                state_values=None):
     """The JSON file as text pieces, one line per entry (big strategies never sit in memory)."""
-    head = json.dumps(_header(game, FORMAT, objective=objective, value=value, task=task))
+    header = _header(game, FORMAT, objective=objective, value=value, task=task)
+    certified = bool(state_values is not None and state_values.certified)
+    header["state_values"] = "none" if state_values is None else \
+        "bounds" if certified else "estimates"
+    head = json.dumps(header)
     yield head[:-1] + ',\n "entries": ['
     sep = "\n  "
-    for names, q, action in json_entries(game, strategy):
-        yield sep + json.dumps({"state": names, "q": q, "action": action})
+    for names, q, action, lo, up in json_entries(game, strategy, state_values=state_values):
+        yield sep + json.dumps(_entry(names, q, action, lo, up, certified))
         sep = ",\n  "
     yield "\n ]}\n"
 
 
-def strategy_to_json(game: Game, strategy, *, objective: str, value, task: dict | None = None) -> dict:
+def strategy_to_json(game: Game, strategy, *, objective: str, value, task: dict | None = None,
+                     state_values=None) -> dict:
     """The JSON file's content as a dict (see the module docstring)."""
     return json.loads("".join(json_chunks(game, strategy, objective=objective, value=value,
-                                          task=task)))
+                                          task=task, state_values=state_values)))
 
 
 def strategy_to_dot(game: Game, strategy) -> str:
@@ -195,12 +228,22 @@ def _diagram(strategy):
     return base if hasattr(base, "add") and hasattr(base, "ctx") else None
 
 
-def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | None = None) -> dict:
+def _nodes_json(f) -> dict:
+    from symsg.dd.arrays import export
+
+    nodes = export(f)
+    return {"var": nodes.var.tolist(), "low": nodes.low.tolist(), "high": nodes.high.tolist(),
+            "value": [_number(x) for x in nodes.value.tolist()], "root": int(nodes.root)}
+
+
+def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | None = None,
+                   state_values=None) -> dict:
     """The DD file of a strategy (see the module docstring).
 
     A symbolic strategy is its diagram; a hybrid one adds its explicitly solved states as
     overrides; an explicit one (a model small enough for arrays) is a constant diagram and
-    every robot state as an override.
+    every robot state as an override. ``state_values`` adds the values: as diagrams where
+    the engine has them, and one ``[lower, upper]`` per override.
     """
     names = [a.name for a in game.actions] + [DEADLOCK]
     out = _header(game, DD_FORMAT, objective=objective, value=value, task=task)
@@ -225,7 +268,26 @@ def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | 
     rows = [[*map(int, s), int(q), index[a]] for s, q, a in local]
     if rows:
         out["overrides"] = rows
+    if state_values is not None:
+        out.update(_dd_values(game, state_values, rows))
     return out
+
+
+def _dd_values(game: Game, state_values, rows: list) -> dict:
+    """The DD file's ``values`` (diagrams) and ``override_values`` (one pair per override)."""
+    import numpy as np
+
+    out: dict = {"state_values": "bounds" if state_values.certified else "estimates"}
+    adds = state_values.diagrams()
+    if adds is not None:
+        out["values"] = dict(zip(("lower", "upper", "known"), map(_nodes_json, adds)))
+    if rows:
+        nv = len(game.variables)
+        arr = np.array(rows, dtype=np.int64)
+        lo, up = state_values.bounds(arr[:, :nv].T, arr[:, nv])
+        out["override_values"] = [[_number(a), _number(b)] for a, b in zip(lo.tolist(), up.tolist())]
+    return out
+
 
 
 def _hybrid_local(strategy):
@@ -250,7 +312,12 @@ class DDStrategy:
         n = data["nodes"]
         self.var, self.low, self.high, self.value = n["var"], n["low"], n["high"], n["value"]
         self.root = n["root"]
-        self.overrides = {(tuple(r[:-2]), int(r[-2])): int(r[-1]) for r in data.get("overrides", [])}
+        rows = data.get("overrides", [])
+        self.overrides = {(tuple(r[:-2]), int(r[-2])): int(r[-1]) for r in rows}
+        self.override_values = {(tuple(r[:-2]), int(r[-2])): tuple(map(float, b))
+                                for r, b in zip(rows, data.get("override_values", []))}
+        self.values = {k: (d["var"], d["low"], d["high"], list(map(float, d["value"])), d["root"])
+                       for k, d in data.get("values", {}).items()}
 
     def _assignment(self, state, q) -> dict[int, int]:
         a: dict[int, int] = {}
@@ -259,16 +326,30 @@ class DDStrategy:
                 a[idx] = (int(val) >> (len(bits) - 1 - k)) & 1
         return a
 
+    @staticmethod
+    def _walk(nodes, a: dict[int, int]) -> float:
+        var, low, high, value, k = nodes
+        while var[k] >= 0:
+            k = high[k] if a.get(var[k], 0) else low[k]
+        return value[k]
+
     def action(self, state, q):
         k = self.overrides.get((tuple(state), int(q)))
         if k is not None:
             return self.actions[k]
-        a = self._assignment(state, q)
-        k = self.root
-        while self.var[k] >= 0:
-            k = self.high[k] if a.get(self.var[k], 0) else self.low[k]
-        idx = int(round(self.value[k]))
+        idx = int(round(self._walk((self.var, self.low, self.high, self.value, self.root),
+                                   self._assignment(state, q))))
         return self.actions[idx - 1] if 1 <= idx <= len(self.actions) else None
+
+    def bounds(self, state, q) -> tuple[float, float] | None:
+        """The file's ``(lower, upper)`` for a state, None where it records none."""
+        b = self.override_values.get((tuple(state), int(q)))
+        if b is not None or "known" not in self.values:
+            return b
+        a = self._assignment(state, q)
+        if not self._walk(self.values["known"], a):
+            return None
+        return self._walk(self.values["lower"], a), self._walk(self.values["upper"], a)
 
     def items(self):
         raise InputError("a DD strategy file cannot be listed state by state; query it with action()")
@@ -278,9 +359,16 @@ class TableStrategy:
     """A strategy read from a JSON file: ``(state, q) -> action name``; where the robot has
     a single enabled action the file has no entry and that action is played."""
 
-    def __init__(self, game: Game, table: dict[tuple[tuple[int, ...], int], str]):
+    def __init__(self, game: Game, table: dict[tuple[tuple[int, ...], int], str],
+                 values: dict | None = None):
         self.table = table
+        self.values = values or {}
         self._robot = [a for a in game.actions if a.player == ROBOT]
+
+    def bounds(self, state, q) -> tuple[float, float] | None:
+        """The file's ``(lower, upper)`` for a listed state (an estimate twice when the file's
+        ``state_values`` are estimates), None for a state without an entry or value."""
+        return self.values.get((tuple(state), int(q)))
 
     def action(self, state, q):
         name = self.table.get((tuple(state), int(q)))
@@ -345,10 +433,14 @@ def load_strategy(game: Game, path: str, task: dict | None = None):
         if fmt == DD_FORMAT:
             return DDStrategy(data)
         index = [{val: i for i, val in enumerate(v.values)} for v in game.variables]
-        table = {}
+        table, values = {}, {}
         for e in data["entries"]:
             st = tuple(ix[name] for ix, name in zip(index, e["state"], strict=True))
             table[(st, int(e["q"]))] = str(e["action"])
+            if "lower" in e:
+                values[(st, int(e["q"]))] = (float(e["lower"]), float(e["upper"]))
+            elif "value" in e:
+                values[(st, int(e["q"]))] = (float(e["value"]),) * 2
     except (KeyError, TypeError, ValueError, IndexError):
         raise InputError(f"{path}: a damaged strategy file") from None
-    return TableStrategy(game, table)
+    return TableStrategy(game, table, values)

@@ -53,6 +53,40 @@ class Strategy(Protocol):
     def items(self) -> Iterator[tuple[tuple[int, ...], int, str]]: ...
 
 
+class StateValues:
+    """Values of product states beyond the initial one, for strategy files and callers.
+
+    ``certified``: :meth:`bounds` are proven lower and upper bounds on each state's value
+    (sound iteration keeps both iterates bounds everywhere; it stops when they are within
+    epsilon at the initial state, so elsewhere the gap may be wider). Otherwise both are the
+    iteration's estimate, not a bound. NaN marks a state whose value the engine did not
+    compute (e.g. states the qualitative stage left alone because the initial state was
+    already decided). Engines subclass it and implement :meth:`bounds`.
+    """
+
+    certified: bool = False
+
+    def bounds(self, cols, q):
+        """``(lower, upper)`` float arrays for states ``cols[:, j]`` (value indices, shape
+        ``(num_vars, n)``) with automaton states ``q[j]``."""
+        raise NotImplementedError
+
+    def diagrams(self):
+        """``(lower, upper, known)`` ADDs when the values are (outside the states an engine
+        solved with arrays) decision diagrams, else None: what a DD strategy file stores."""
+        return None
+
+    def at(self, state: tuple[int, ...], q: int) -> tuple[float, float] | None:
+        """``(lower, upper)`` of one product state, None where not computed."""
+        import numpy as np
+
+        lo, up = self.bounds(np.asarray(state, dtype=np.int64).reshape(-1, 1),
+                             np.asarray([q], dtype=np.int64))
+        if np.isnan(lo[0]) or np.isnan(up[0]):
+            return None
+        return float(lo[0]), float(up[0])
+
+
 @dataclass
 class Result:
     """The answer for the initial product state, plus everything the CLI reports.
@@ -74,6 +108,7 @@ class Result:
     time_s: dict = field(default_factory=dict)       # per phase: build, reach, prob0, prob1, iterate, strategy
     strategy: Strategy | None = None                 # robot's strategy
     counter_strategy: Strategy | None = None         # human's optimal counter-strategy
+    values: StateValues | None = None                # per-state values (strategy files)
     #: uncertified results: the iterates' values at the initial state (the lower one is a
     #: lower bound when sound iteration ran out of iterations); never printed as bounds
     iterates: dict = field(default_factory=dict, repr=False)

@@ -38,6 +38,7 @@ from symsg.model.solution import Result, check_objective
 
 from . import iteration, qualitative, reach, strategy, transitions
 from .context import Context
+from .values import AddValues
 
 log = logging.getLogger(__name__)
 
@@ -229,8 +230,10 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     out = {"maxer": st.maxer, "reacher": st.reacher, "reward": st.reward, "target": st.target,
            "iterations": 0, "certified": True, "sweeps": st.sweeps}
     if st.decided is not None:
+        known = decided_known(ctx, st)
         out.update(value=st.decided, lower=st.decided, upper=st.decided, v=st.v_decided,
-                   region=st.region_decided)
+                   region=st.region_decided,
+                   values=AddValues(ctx, st.v_decided, st.v_decided, known, True))
         if st.progress is not None:        # decided 1: Prob1's strategy is the progress one
             out["progress"] = st.progress
         if st.spoil is not None:
@@ -246,10 +249,22 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
     out.update(v=v, value=lo if not sound else 0.5 * (lo + up), lower=lo, upper=up,
                iterations=it, certified=cert, region=st.region, guards=st.guards,
-               spoil=st.spoil)
+               spoil=st.spoil,
+               values=AddValues(ctx, lower, upper if sound else lower, ctx.enc.one, cert))
     if not sound:
         out["upper"] = lo
     return out
+
+
+def decided_known(ctx: Context, st: Stage):
+    """Where ``st.v_decided`` is a state's exact value when the initial state was decided:
+    outside the Prob0 attractor (probabilities) or the almost-sure region (costs) and on the
+    target, and on the Prob1 region when it was computed; elsewhere it only guides the
+    strategy."""
+    if st.reward:
+        return ~st.fin | st.target
+    sure = st.fin if st.fin is not None else st.target
+    return ~st.attr | sure
 
 
 def strategy_tolerance(reward: bool, epsilon: float) -> float:
@@ -387,4 +402,5 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
              a["lower"], a["upper"], a["iterations"], {k: round(v, 3) for k, v in times.items()})
     return Result(value=a["value"], lower=a["lower"], upper=a["upper"], objective=objective,
                   engine="symbolic", certified=a["certified"], iterations=a["iterations"],
-                  stats=stats, time_s=times, strategy=robot, counter_strategy=human)
+                  stats=stats, time_s=times, strategy=robot, counter_strategy=human,
+                  values=a["values"])

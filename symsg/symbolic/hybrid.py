@@ -45,12 +45,13 @@ from symsg.explicit.qualitative import GraphIndex
 from symsg.explicit.statespace import compile_outcome, compile_expr, decode, expand
 from symsg.explicit.strategy import extract as explicit_extract
 from symsg.model import ir
-from symsg.model.solution import Result, check_objective
+from symsg.model.solution import Result, StateValues, check_objective
 
 from . import engine as sym_engine
 from .engine import Stage
 from . import iteration, reach, strategy
 from .context import Context
+from .values import AddValues, dd_evaluate
 
 log = logging.getLogger(__name__)
 
@@ -130,7 +131,8 @@ class Pipeline:
                                                           max_iterations))
         self.times["check"] = self.times.get("check", 0.0) + time.perf_counter() - t0
 
-    def _result(self, engine: str, value, lower, upper, certified, iterations, robot, human):
+    def _result(self, engine: str, value, lower, upper, certified, iterations, robot, human,
+                values=None):
         self.stats["iterations"] = iterations
         self.stats["manager"] = self.ctx.m.stats()
         self.stats["decided_by"] = "qualitative" if iterations == 0 else "iteration"
@@ -140,7 +142,7 @@ class Pipeline:
         return Result(value=value, lower=lower, upper=upper, objective=self.objective,
                       engine=engine, certified=certified, iterations=iterations,
                       stats=self.stats, time_s=self.times, strategy=robot,
-                      counter_strategy=human)
+                      counter_strategy=human, values=values)
 
     def finish_decided(self, st: Stage, engine: str, *, epsilon: float = 1e-6,
                        max_iterations: int = 1_000_000, check_strategy: bool = False) -> Result:
@@ -153,7 +155,9 @@ class Pipeline:
         if check_strategy:
             self._symbolic_check(choice, epsilon, max_iterations)
         v = st.decided
-        return self._result(engine, v, v, v, True, 0, robot, human)
+        values = AddValues(self.ctx, st.v_decided, st.v_decided,
+                           sym_engine.decided_known(self.ctx, st), True)
+        return self._result(engine, v, v, v, True, 0, robot, human, values)
 
     def symbolic_iterate(self, st: Stage, v, iterations: int, *, epsilon: float,
                          max_iterations: int):
@@ -203,7 +207,9 @@ class Pipeline:
         if check_strategy:
             self._symbolic_check(choice, epsilon, max_iterations)
         value = 0.5 * (lo + up) if sound else lo
-        return self._result(engine, value, lo, up if sound else lo, cert, it + done, robot, human)
+        values = AddValues(ctx, lower, upper if sound else lower, ctx.enc.one, cert)
+        return self._result(engine, value, lo, up if sound else lo, cert, it + done, robot, human,
+                            values)
 
     # ------------------------------------------------------------ the hybrid finish
     def finish_hybrid(self, st: Stage, engine: str, *, epsilon: float, sound: bool,
@@ -252,9 +258,9 @@ class Pipeline:
             fixed = local.restrict_player(ir.ROBOT, choice)
             chk = solve_local(fixed, st, epsilon=epsilon, sound=True, deadline=self.deadline,
                               max_iterations=max_iterations, init=init)
-            lo, up = float(chk.lower[init]), float(chk.upper[init])
-            self.stats.update(strategy_value=(lo + up) / 2 if np.isfinite(up) else up,
-                              strategy_bounds=[lo, up], strategy_certified=chk.certified)
+            c_lo, c_up = float(chk.lower[init]), float(chk.upper[init])
+            self.stats.update(strategy_value=(c_lo + c_up) / 2 if np.isfinite(c_up) else c_up,
+                              strategy_bounds=[c_lo, c_up], strategy_certified=chk.certified)
             self.times["check"] = time.perf_counter() - t0
         self.stats.update({"maybe_states": num, "hybrid_choices": local.num_choices - 2,
                            "hybrid_transitions": local.num_transitions - 2,
@@ -264,7 +270,10 @@ class Pipeline:
             cert = sol.certified
         else:
             value, up, cert = lo, lo, False
-        return self._result(engine, value, lo, up, cert, sol.iterations + done, robot, human)
+        values = HybridValues(self.ctx, space, sol.lower, sol.upper if sound else sol.lower,
+                              st.v_decided if st.reward else st.v0, cert)
+        return self._result(engine, value, lo, up, cert, sol.iterations + done, robot, human,
+                            values)
 
 
 # ---------------------------------------------------------------- the maybe states as arrays
@@ -356,27 +365,6 @@ def _strides_of(radix: np.ndarray) -> np.ndarray:
         strides[i] = total
         total *= int(radix[i])
     return strides
-
-
-def dd_evaluate(ctx: Context, nodes: arrays.NodeArrays, cols: np.ndarray, q: np.ndarray):
-    """Vectorised evaluation of an exported ADD over current state bits and automaton bits."""
-    enc = ctx.enc
-    nv = len(ctx.game.variables)
-    ir_of = np.full(enc.num_vars, -1, dtype=np.int64)
-    shift = np.zeros(enc.num_vars, dtype=np.int64)
-    for i, b in enumerate(enc.bits):
-        for k, idx in enumerate(b.cur):
-            ir_of[idx], shift[idx] = i, enc.nbits[i] - 1 - k
-    for k, idx in enumerate(enc.qbits):
-        ir_of[idx], shift[idx] = nv, enc.qbits_n - 1 - k
-    tested = nodes.var[nodes.var >= 0]
-    if len(tested) and (ir_of[tested] < 0).any():
-        raise ModelError("hybrid: a state set depends on next-state variables")
-    allc = np.vstack([cols.astype(np.int64), q.astype(np.int64)[None, :]])
-
-    def bit_of(variables, rows):
-        return (allc[ir_of[variables], rows] >> shift[variables]) & 1
-    return arrays.evaluate(nodes, len(q), bit_of)
 
 
 # ---------------------------------------------------------------- the local game
@@ -657,6 +645,30 @@ class HybridStrategy:
         for i in np.flatnonzero(self.local.owner[:self.local.num_maybe] == self.player):
             state, q = self.space.state(int(i))
             yield state, q, self.local.action_name(int(self.choice[i]))
+
+
+class HybridValues(StateValues):
+    """``StateValues``: the arrays of the maybe states, the exact decided values elsewhere."""
+
+    def __init__(self, ctx: Context, space: MaybeSpace, lower: np.ndarray, upper: np.ndarray,
+                 decided, certified: bool):
+        self.space = space
+        self.lower, self.upper = lower, upper
+        self.decided = AddValues(ctx, decided, decided, ctx.enc.one, True)
+        self.certified = certified
+
+    def diagrams(self):
+        return self.decided.diagrams()
+
+    def bounds(self, cols, q):
+        cols, q = np.asarray(cols, dtype=np.int64), np.asarray(q, dtype=np.int64)
+        codes = (self.space.strides @ cols) * self.space.nq + q
+        idx = self.space.lookup(codes)
+        lo, up = self.decided.bounds(cols, q)
+        found = idx >= 0
+        lo[found] = self.lower[idx[found]]
+        up[found] = self.upper[idx[found]]
+        return lo, up
 
 
 # ---------------------------------------------------------------- the engine interface
