@@ -331,6 +331,14 @@ class _Deflation(_EndComponentBound):
                 if ex != ctx.enc.zero:
                     self.exits.append((g, ex))
 
+    @staticmethod
+    def _best_outcome(g, ub):
+        succ = None
+        for _, eff in g.outcomes:
+            t = eff.pre(ub)
+            succ = t if succ is None else succ.max(t)
+        return succ
+
     def __call__(self, lower, upper, it: int):
         ctx, m = self.ctx, self.ctx.m
         self._refresh(lower, it)
@@ -341,21 +349,26 @@ class _Deflation(_EndComponentBound):
         if self.exits:
             b = extremum(m, affine_classes(self.exits), ctx.step.back(upper), False, True)
         b = m.ite(self.z, b, ninf)
-        is_max = ctx.turn_is(self.maxer)
+        zmax = self.z & ctx.turn_is(self.maxer)
+        zmin = self.z & ~zmax
+        maxers = [(g, a) for g, a, p in self.stay if p == self.maxer]
+        miners = [(g, a) for g, a, p in self.stay if p != self.maxer]
+        # Gauss-Seidel by player: the minimiser's half-step reads the maximiser's new
+        # values (from below, every iterate stays below the least fixpoint)
         while True:
-            ub = ctx.step.back(b)
-            up, down = b, None
-            for g, a, p in self.stay:
-                succ = None
-                for _, eff in g.outcomes:
-                    t = eff.pre(ub)
-                    succ = t if succ is None else succ.max(t)
-                if p == self.maxer:
-                    up = up.max(m.ite(a, succ, ninf))
-                else:
-                    t = m.ite(a, succ, inf)
+            nb = b
+            if maxers:
+                up, ub = b, ctx.step.back(b)
+                for g, a in maxers:
+                    up = up.max(m.ite(a, self._best_outcome(g, ub), ninf))
+                nb = m.ite(zmax, up, b)
+            if miners:
+                ub = ctx.step.back(nb)
+                down = None
+                for g, a in miners:
+                    t = m.ite(a, self._best_outcome(g, ub), inf)
                     down = t if down is None else down.min(t)
-            nb = m.ite(self.z, m.ite(is_max, up, b if down is None else down), ninf)
+                nb = m.ite(zmin, down, nb)
             if nb == b:
                 break
             b = nb
@@ -366,6 +379,9 @@ class _Deflation(_EndComponentBound):
 #: DEFLATE_EVERY-th: deflation is sound at any frequency, and on pickplace-lost deflating
 #: every 5th sweep took as many sweeps as deflating every one, at a quarter of its cost
 DEFLATE_EVERY = 4
+#: ... its spacing doubling while a deflation lowers the bound at s0 by at most
+#: eps / DEFLATE_IDLE (the sweeps alone bring it down; deflation is sound at any schedule)
+DEFLATE_IDLE = 16
 #: ... and sweeps the upper bound at least every UPPER_EVERY-th sweep
 UPPER_EVERY = 4
 
@@ -386,6 +402,7 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
     lower, upper = v, m.ite(maybe, m.const(cap), v)
     it = 0
     moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
+    every = due = DEFLATE_EVERY   # deflation's schedule: at ``due``, then ``every`` on
     while True:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
         if up - lo <= eps:
@@ -396,19 +413,27 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
         it += 1
         ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
         new_lower = sweep(lower)
-        # the upper bound usually settles first (pickplace-lost: within a few sweeps of
-        # the value while the lower one is still 1e-4 below), and its sweep and deflation
-        # cost about as much as the lower sweep: it is swept while it moves at least as
-        # much as the lower bound, and every UPPER_EVERY-th sweep regardless
+        # the upper bound's sweep and deflation each cost about as much as the lower sweep:
+        # it is swept while it moves at least as much as the lower bound, and every
+        # UPPER_EVERY-th sweep regardless; deflated at first, then on a schedule whose
+        # spacing doubles while deflating does not lower it at s0, and whenever its sweep
+        # left it where it was at s0 (only deflation can move it then)
         new_upper = upper
         if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0:
             new_upper = down(upper)
-            if it < DEFLATE_EVERY or it % DEFLATE_EVERY == 0:
+            swept = ctx.value_at_initial(new_upper)
+            stuck = swept >= up
+            if it < DEFLATE_EVERY or it >= due or stuck:
                 new_upper = deflate(new_lower, new_upper, it)
-        if it % UPPER_EVERY == 0 and new_lower == lower and new_upper == upper \
-                and it > deflate.next // 2:
-            log.info("interval iteration: bounds stationary at [%g, %g]; not certified", lo, up)
-            return lower, upper, it, False
+                if it >= due:
+                    idle = swept - ctx.value_at_initial(new_upper) <= eps / DEFLATE_IDLE
+                    every = 2 * every if idle else DEFLATE_EVERY
+                    due = it + every
+                if stuck and new_lower == lower and new_upper == upper \
+                        and it > deflate.next // 2:
+                    log.info("interval iteration: bounds stationary at [%g, %g]; "
+                             "not certified", lo, up)
+                    return lower, upper, it, False
         if sweep.mode != "jacobi":
             refine_grid(ctx, sweep, lower, new_lower)
         moved = [ctx.value_at_initial(new_lower) - lo,
