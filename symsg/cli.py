@@ -544,24 +544,15 @@ COMMANDS = {"solve": cmd_solve, "info": cmd_info, "export": cmd_export, "dfa": c
             "simulate": cmd_simulate}
 
 
-def _import_dd_without_networkx() -> None:
-    """Import ``dd`` with its optional networkx import blocked (the command's own process).
+def _import_dd() -> None:
+    """Import dd before the limits are set, without networkx (:mod:`symsg.deps`)."""
+    from symsg.deps import import_dd
 
-    dd imports networkx, when installed, only for graph export helpers that symsg never
-    calls; it costs a large share of a small run's start-up. The block lasts for dd's
-    import only, so a later ``import networkx`` works as usual.
-    """
-    if "dd" in sys.modules or "networkx" in sys.modules:
-        return
-    sys.modules["networkx"] = None        # makes ``import networkx`` raise ImportError
     try:
-        import dd.autoref  # noqa: F401
-        import dd.cudd  # noqa: F401
+        import_dd("dd.autoref")
+        import_dd("dd.cudd")
     except ImportError:
         pass                              # reported where symsg.dd needs it
-    finally:
-        if "networkx" in sys.modules and sys.modules["networkx"] is None:
-            del sys.modules["networkx"]
 
 
 def _preload(args) -> None:
@@ -612,7 +603,7 @@ def _run(argv: list[str], state: dict) -> int:
         max_mem = parse_size(args.max_memory) if getattr(args, "max_memory", None) else None
         state["max_memory"] = max_mem
         if args.command != "dfa":
-            _import_dd_without_networkx()
+            _import_dd()
         if max_mem:
             _preload(args)
         with Interrupts(), Deadline(timeout), MemoryCap(max_mem):

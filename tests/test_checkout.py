@@ -120,3 +120,14 @@ def test_the_command_does_not_load_networkx():
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[-2] == "0 False" and lines[-1] == "networkx"
+
+
+def test_the_library_does_not_load_networkx():
+    """The same for a program that uses the library: solving loads dd without networkx."""
+    code = ("import sys, symsg; "
+            "g = symsg.load('examples/arch/problem.pddl').build('symbolic'); g.solve(); "
+            "print('networkx' in sys.modules); import networkx; print(networkx.__name__)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-2:] == ["False", "networkx"]

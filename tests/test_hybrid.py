@@ -267,3 +267,15 @@ def test_random_games_with_free_actions_equal_explicit(game, objective, data):
     ref = explicit.solve(game, objective, epsilon=1e-9)
     res = hybrid.solve(game, objective, epsilon=1e-9)
     assert close(res.value, ref.value, 1e-6), (res.value, ref.value)
+
+
+@settings(**SETTINGS)
+@given(ir_games(max_vars=2, max_domain=3, max_actions=4, max_q=2), st.sampled_from(OBJECTIVES))
+def test_checking_the_strategy_leaves_the_result_alone(game, objective):
+    plain = hybrid.solve(game, objective, epsilon=1e-6, sound=True)
+    checked = hybrid.solve(game, objective, epsilon=1e-6, sound=True, check_strategy=True)
+    assert (checked.value, checked.lower, checked.upper) == (plain.value, plain.lower, plain.upper)
+    if plain.iterations and "strategy_bounds" in checked.stats:
+        lo, up = checked.stats["strategy_bounds"]
+        # an optimal strategy's value is the game's: the two intervals overlap
+        assert lo <= plain.upper + 1e-9 * max(1.0, abs(plain.upper)) or math.isinf(lo)

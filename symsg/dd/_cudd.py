@@ -18,8 +18,10 @@ from ctypes import POINTER, c_double, c_int, c_long, c_size_t, c_uint, c_void_p
 
 REQUIRED_DD = "dd==0.6.0"
 
+from symsg.deps import import_dd
+
 try:  # pragma: no cover - exercised only on broken installs
-    import dd.cudd as _dd_cudd
+    _dd_cudd = import_dd("dd.cudd")
 except ImportError as exc:  # pragma: no cover
     raise ImportError(
         f"symsg.dd needs {REQUIRED_DD} with its compiled CUDD extension (dd.cudd), because "

@@ -41,7 +41,9 @@ from __future__ import annotations
 import logging
 from functools import lru_cache
 
-from dd import autoref
+from symsg.deps import import_dd
+
+autoref = import_dd("dd.autoref")
 
 from symsg.logic.diagrams import Diagrams, LetterAutomaton, leaf
 from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEventually, LFalse, LLast,
