@@ -14,6 +14,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 
 # the source tree alone: no import hook of an editable install, the checkout first on sys.path
@@ -109,25 +111,24 @@ def test_a_cached_parser_is_not_rebuilt(tmp_path, monkeypatch):
         resources.lark_parser.cache_clear()
 
 
-def test_the_command_does_not_load_networkx():
-    """dd's optional networkx import is skipped in the command's process (start-up time),
-    and networkx still imports normally afterwards."""
-    code = ("import sys; from symsg import cli; "
-            "rc = cli.main(['solve', 'examples/arch/problem.pddl', '--json', '-q']); "
-            "print(rc, 'networkx' in sys.modules); import networkx; print(networkx.__name__)")
+def _python(code: str) -> list[str]:
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
                        timeout=300)
     assert r.returncode == 0, r.stderr
-    lines = r.stdout.splitlines()
-    assert lines[-2] == "0 False" and lines[-1] == "networkx"
+    return r.stdout.splitlines()
 
 
-def test_the_library_does_not_load_networkx():
-    """The same for a program that uses the library: solving loads dd without networkx."""
-    code = ("import sys, symsg; "
-            "g = symsg.load('examples/arch/problem.pddl').build('symbolic'); g.solve(); "
-            "print('networkx' in sys.modules); import networkx; print(networkx.__name__)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
-                       timeout=300)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines()[-2:] == ["False", "networkx"]
+@pytest.mark.parametrize("run, ok", [
+    # the command's process
+    ("from symsg import cli; print(cli.main(['solve', 'examples/arch/problem.pddl', '--json', "
+     "'-q']))", "0"),
+    # a program that uses the library
+    ("import symsg; print(symsg.load('examples/arch/problem.pddl').build('symbolic').solve()"
+     ".certified)", "True"),
+])
+def test_dd_is_loaded_without_networkx(run, ok):
+    """dd's optional networkx import is skipped (start-up time), and networkx still imports
+    normally afterwards."""
+    lines = _python(f"import sys; {run}; print('networkx' in sys.modules); "
+                    "import networkx; print(networkx.__name__)")
+    assert lines[-3:] == [ok, "False", "networkx"]
