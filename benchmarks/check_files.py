@@ -32,15 +32,16 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures as futures
-import csv
-import json
-import os
 import re
-import subprocess
 import sys
-import time
 from collections import Counter
 from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:      # harness.py sits beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
 
 COLUMNS = ["file", "domain", "status", "exit_code", "seconds", "states", "players", "message"]
 _HEAD = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\s+([^\s()]+)", re.IGNORECASE)
@@ -135,24 +136,19 @@ def run_one(problem: Path, domain: Path | None, command: str, engine: str, timeo
                 "--timeout", str(timeout)] + extra
         if domain != problem:
             args[4:4] = ["--domain", str(domain)]
-    t0 = time.perf_counter()
-    try:
-        r = subprocess.run(args, capture_output=True, text=True, timeout=timeout + 30)
-    except subprocess.TimeoutExpired:
-        row.update(status="timeout", seconds=f"{time.perf_counter() - t0:.2f}")
+    r = harness.run_child(args, timeout + 30)
+    row["seconds"] = f"{r.wall_s:.2f}"
+    if r.killed:
+        row["status"] = "timeout"
         return row
-    row["seconds"] = f"{time.perf_counter() - t0:.2f}"
     row["exit_code"] = r.returncode
     row["status"] = {0: "accepted", 2: "refused", 3: "limit"}.get(r.returncode, "crashed")
-    if r.returncode == 0:
-        try:
-            out = json.loads(r.stdout.strip().splitlines()[-1])
-            row["states"] = out.get("states", "") if "states" in out else ""
-            players = out.get("players") or out.get("grounding", {}).get("players")
-            row["players"] = " ".join(players) if players else ""
-        except (ValueError, IndexError):
-            pass
-    else:
+    out = harness.last_json(r.stdout) if r.returncode == 0 else None
+    if out is not None:
+        row["states"] = out.get("states", "")
+        players = out.get("players") or out.get("grounding", {}).get("players")
+        row["players"] = " ".join(players) if players else ""
+    elif r.returncode != 0:
         lines = [x for x in r.stderr.splitlines() if "error" in x or "Traceback" in x]
         row["message"] = (lines[0] if lines else r.stderr.strip()[-300:])[:300]
     return row
@@ -184,13 +180,7 @@ def main(argv=None) -> int:
             rows.append(row)
             print(f"[{i}/{len(jobs)}] {row['status']:<9} {row['seconds']:>7}s {row['file']}"
                   + (f"  {row['message']}" if row["message"] else ""), flush=True)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = args.out.with_suffix(args.out.suffix + ".tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS)
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(tmp, args.out)
+    harness.write_csv(args.out, COLUMNS, rows)
     counts = Counter(r["status"] for r in rows)
     print(f"{len(rows)} problems: " + ", ".join(f"{n} {s}" for s, n in counts.most_common())
           + f"; written to {args.out}")

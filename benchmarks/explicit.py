@@ -13,7 +13,7 @@ The direct builder follows docs/semantics.md 5.1 exactly (variables rloc, hloc, 
 and each object's position; scenario "1to1" or "prob"), so the engine can be
 measured independently of the PDDL front end; ``--problem`` goes through
 ``symsg.api.load`` (grounding included in the reported time). Peak memory is
-the process's maximum resident set size (``resource.getrusage``).
+the process's maximum resident set size (``harness.peak_rss_mb``).
 """
 
 from __future__ import annotations
@@ -21,12 +21,17 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import resource
 import sys
 import time
 from pathlib import Path
 
 from symsg.model import ir
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:      # harness.py sits beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
 
 
 def pickplace_game(n: int, num_locations: int, scenario: str = "1to1") -> ir.Game:
@@ -147,7 +152,7 @@ def main(argv=None) -> int:
     res = explicit.solve(game, args.objective, epsilon=args.epsilon, sound=args.sound,
                          timeout=args.timeout)
     wall = time.perf_counter() - t0
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    peak = harness.peak_rss_mb() * 2**20
     row = {"benchmark": name, "engine": "explicit", "objective": res.objective,
            "sound": args.sound, "value": res.value, "lower": res.lower, "upper": res.upper,
            "certified": res.certified, "states": res.stats["states"],

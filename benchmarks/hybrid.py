@@ -21,7 +21,7 @@ Families (generated with ``benchmarks/generate.py`` into a cache folder):
   qualitative stage: ``auto`` against ``symbolic``; the target is within 1.2x.
 
 Every run is a subprocess (one at a time: the machine is shared) with a
-wall-clock timeout; the child loads and grounds the problem, then times
+wall-clock timeout (``harness.run_child``); the child loads and grounds the problem, then times
 ``engine.solve`` alone (``solve_s``: the engine's work, parse and grounding
 excluded, as they are the same for every engine) and reports the value, the
 engine's phase times and its peak RSS. ``symbolic`` is run as the CLI runs it
@@ -34,16 +34,17 @@ instance x engine, the minimum of ``--repeat`` runs).
 from __future__ import annotations
 
 import argparse
-import csv
 import json
-import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
+if str(HERE) not in sys.path:      # generate.py and harness.py sit beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
 
 LOST_SIZES = "3x7,3x9,3x11,5x8"
 PAPER_SIZES = "3x7,3x11,5x8,5x12"
@@ -51,7 +52,7 @@ LOST_ENGINES = ("explicit", "hybrid", "auto", "symbolic-nocheck", "symbolic")
 PAPER_ENGINES = ("auto", "symbolic-nocheck", "symbolic")
 COLUMNS = ["family", "instance", "engine", "status", "value", "lower", "upper", "engine_used",
            "states", "product_states", "maybe_states", "iterations", "solve_s", "wall_s",
-           "time_s", "peak_rss_mb", "engine_choice", "error"]
+           "time_s", "peak_rss_mb", "engine_choice", "error", "load_avg"]
 
 
 def child(problem: str, spec: str, engine: str, objective: str,
@@ -74,11 +75,9 @@ def child(problem: str, spec: str, engine: str, objective: str,
     except (ResourceLimit, MemoryError) as exc:   # a memory limit: a result, not a crash
         print(json.dumps({"status": "limit", "error": (str(exc) or type(exc).__name__)[:300],
                           "solve_s": time.perf_counter() - t0,
-                          "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-                                               / 1024, 1)}))
+                          "peak_rss_mb": harness.peak_rss_mb()}))
         return
     solve_s = time.perf_counter() - t0
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     st = res.stats
     print(json.dumps({"value": res.value, "lower": res.lower, "upper": res.upper,
                       "engine_used": res.engine, "states": st.get("states"),
@@ -87,7 +86,7 @@ def child(problem: str, spec: str, engine: str, objective: str,
                                              (st.get("engine_choice") or {}).get("maybe_states")),
                       "iterations": res.iterations, "solve_s": solve_s,
                       "time_s": {k: round(v, 4) for k, v in res.time_s.items()},
-                      "peak_rss_mb": round(rss, 1),
+                      "peak_rss_mb": harness.peak_rss_mb(),
                       "engine_choice": st.get("engine_choice")}, default=str))
 
 
@@ -96,19 +95,10 @@ def generate(cache: Path, scenario: str, size: str, lost: float | None) -> Path:
     tag = f"{scenario}-{size}" + (f"-lost{lost}" if lost else "")
     out = cache / tag
     if not (out / "problem.pddl").is_file():
-        cmd = [sys.executable, str(HERE / "generate.py"), "pickplace", "--objects", n,
-               "--locations", loc, "--scenario", scenario, "--out", str(out)]
-        if lost:
-            cmd += ["--lost", str(lost)]
-        subprocess.run(cmd, check=True, capture_output=True, timeout=120)
+        import generate  # benchmarks/generate.py
+        generate.write(generate.pickplace(int(n), int(loc), scenario,
+                                          str(lost) if lost else None), out)
     return out
-
-
-def _address_space(gib: float | None):
-    if gib is None:
-        return None
-    limit = int(gib * (1 << 30))
-    return lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
 
 def run_one(inst: Path, engine: str, objective: str, timeout: float,
@@ -117,20 +107,18 @@ def run_one(inst: Path, engine: str, objective: str, timeout: float,
            str(inst / "spec.ltlf"), engine, objective]
     if max_memory_gib is not None:
         cmd += ["--max-memory", str(max_memory_gib)]
-    t0 = time.perf_counter()
-    try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
-                              preexec_fn=_address_space(address_space_gib))
-    except subprocess.TimeoutExpired:
-        return {"status": "timeout", "wall_s": time.perf_counter() - t0,
-                "error": f"killed after {timeout} s"}
-    wall = time.perf_counter() - t0
-    if proc.returncode != 0:
-        tail = proc.stderr.strip().splitlines()[-1:] or [""]
-        return {"status": "error", "wall_s": wall, "error": tail[0][:300]}
-    row = json.loads(proc.stdout.strip().splitlines()[-1])
+    load = harness.load_average()
+    proc = harness.run_child(cmd, timeout, None if address_space_gib is None
+                             else int(address_space_gib * harness.GIB))
+    if proc.killed:
+        return {"status": "timeout", "wall_s": proc.wall_s, "error": f"killed after {timeout} s",
+                "load_avg": load}
+    row = harness.last_json(proc.stdout) if proc.returncode == 0 else None
+    if row is None:
+        return {"status": "error", "wall_s": proc.wall_s, "error": harness.last_line(proc.stderr),
+                "load_avg": load}
     row.setdefault("status", "ok")
-    row.update(wall_s=wall)
+    row.update(wall_s=proc.wall_s, load_avg=load)
     return row
 
 
@@ -191,15 +179,9 @@ def main(argv=None) -> int:
         new = {(r["family"], r["instance"], r["engine"]) for r in rows}
         old = json.loads(out.with_suffix(".json").read_text(encoding="utf-8"))["rows"]
         rows = [r for r in old if (r["family"], r["instance"], r["engine"]) not in new] + rows
-    with open(out.with_suffix(".csv"), "w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: json.dumps(v) if isinstance(v, (dict, list)) else v
-                        for k, v in r.items()})
+    harness.write_csv(out.with_suffix(".csv"), COLUMNS, rows)
     summary = ratios(rows)
-    with open(out.with_suffix(".json"), "w", encoding="utf-8") as fh:
-        json.dump({"rows": rows, "ratios": summary}, fh, indent=1, default=str)
+    harness.write_json(out.with_suffix(".json"), {"rows": rows, "ratios": summary})
     for line in summary:
         print(line)
     return 0

@@ -31,12 +31,9 @@ peer's value goes next to ours and ``peer_mismatch`` flags a difference above 1e
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
-import os
 import re
-import resource
 import statistics
 import subprocess
 import sys
@@ -47,7 +44,11 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
-sys.path.insert(0, str(HERE))
+if str(HERE) not in sys.path:      # generate.py and harness.py sit beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
+from harness import CHILD_ENV, parse_size  # noqa: E402,F401  (parse_size: the CLI's sizes)
 
 COLUMNS = ["family", "instance", "objects", "locations", "scenario", "task", "engine", "mode",
            "status", "value", "lower", "upper", "objective", "certified", "decided_by",
@@ -56,7 +57,7 @@ COLUMNS = ["family", "instance", "objects", "locations", "scenario", "task", "en
            "time_parse_s", "time_ground_s", "time_build_s", "time_reach_s", "time_prob0_s",
            "time_prob1_s", "time_iterate_s", "time_strategy_s", "time_check_s",
            "peak_rss_mb", "wait4_rss_mb", "dd_nodes", "dd_peak_live_nodes", "order",
-           "first_move", "engines_agree", "repeats", "error", "date",
+           "first_move", "engines_agree", "repeats", "error", "date", "load_avg",
            "peer", "peer_value", "peer_time_s", "peer_build_s", "peer_check_s", "peer_mismatch"]
 
 #: phases that make up "model construction" (paper's wording) and "synthesis"
@@ -113,14 +114,6 @@ def family_tasks(family: str, objective: str | None) -> list[Task]:
     return [Task(objective or "pmax", "spec.ltlf", objective or "pmax")]
 
 
-def parse_size(text: str) -> int:
-    t = text.strip().upper()
-    mult = {"K": 2**10, "M": 2**20, "G": 2**30}
-    if t and t[-1] in mult:
-        return int(float(t[:-1]) * mult[t[-1]])
-    return int(t)
-
-
 def instance_name(family: str, size: str, scenario: str, lost: float) -> str:
     if family == "pickplace":
         return f"pickplace-{scenario}-{size}"
@@ -150,44 +143,6 @@ def instance_dir(cache: Path, family: str, size: str, scenario: str, lost: float
     return out
 
 
-#: the children's environment. PYTHONSAFEPATH: ``python -m symsg`` must import the
-#: installed package, not a source tree in the current folder (which lacks the
-#: ``symsg.grammar`` data package when symsg is installed with ``pip install .``)
-CHILD_ENV = {**os.environ, "PYTHONSAFEPATH": "1"}
-
-
-def run_child(cmd: list[str], timeout: float, memory: int | None) -> dict:
-    """Run ``cmd`` with a wall-clock timeout and an address-space limit.
-
-    Returns ``returncode`` (None when killed at the timeout), ``stdout``, ``stderr``,
-    ``wall_s`` and ``maxrss_mb`` (the child's peak RSS from ``wait4``).
-    """
-    def limit():
-        if memory:
-            resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-
-    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
-        t0 = time.perf_counter()
-        proc = subprocess.Popen(cmd, stdout=out, stderr=err, preexec_fn=limit, text=True,
-                                env=CHILD_ENV)
-        deadline = t0 + timeout
-        killed = False
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.perf_counter() > deadline and not killed:
-                proc.kill()
-                killed = True
-            time.sleep(0.02)
-        wall = time.perf_counter() - t0
-        proc.returncode = os.waitstatus_to_exitcode(status)  # we reaped it ourselves
-        out.seek(0)
-        err.seek(0)
-        return {"returncode": None if killed else proc.returncode, "stdout": out.read(),
-                "stderr": err.read(), "wall_s": wall, "maxrss_mb": usage.ru_maxrss / 1024}
-
-
 def solve_command(inst: Path, task: Task, engine: str, timeout: float, memory: int | None,
                   extra: list[str], strategy: Path | None = None) -> list[str]:
     spec = inst / task.spec
@@ -204,15 +159,14 @@ def solve_command(inst: Path, task: Task, engine: str, timeout: float, memory: i
     return cmd + extra
 
 
-def parse_solve_output(proc: dict) -> dict:
-    """A result row from one ``symsg solve --json`` child run (see :func:`run_child`)."""
-    row: dict = {"time_total_s": round(proc["wall_s"], 4),
-                 "wait4_rss_mb": round(proc["maxrss_mb"], 1)}
-    code, out, err = proc["returncode"], proc["stdout"], proc["stderr"]
+def parse_solve_output(proc: harness.Child) -> dict:
+    """A result row from one ``symsg solve --json`` child run (see ``harness.run_child``)."""
+    row: dict = {"time_total_s": round(proc.wall_s, 4),
+                 "wait4_rss_mb": round(proc.maxrss_mb, 1)}
+    code, out, err = proc.returncode, proc.stdout, proc.stderr
     if code == 0:
-        try:
-            data = json.loads(out.strip().splitlines()[-1])
-        except (ValueError, IndexError):
+        data = harness.last_json(out)
+        if data is None:
             row.update(status="bad-output", error=(out.strip() or err.strip())[-300:])
             return row
         row["status"] = "ok"
@@ -243,12 +197,10 @@ def parse_solve_output(proc: dict) -> dict:
                 row["iterations"] = part.get("iterations")
             except ValueError:
                 pass
-        tail = err.strip().splitlines()[-1:] if err.strip() else []
-        row["error"] = tail[0][:300] if tail else ("killed at the timeout" if code is None else "")
+        row["error"] = harness.last_line(err) or ("killed at the timeout" if code is None else "")
     else:
         row["status"] = f"error({code})"
-        lines = [ln for ln in err.strip().splitlines() if ln.strip()]
-        row["error"] = (lines[-1] if lines else out.strip()[-300:])[:300]
+        row["error"] = harness.last_line(err) or out.strip()[-300:]
     return row
 
 
@@ -305,9 +257,9 @@ def run_prism(prism: str, inst: Path, task: Task, objective: str, timeout: float
                    timeout=timeout, capture_output=True, env=CHILD_ENV)
     args = [prism, "-importmodel", str(out / "model.all"), str(out / "model.props"),
             "-prop", str(PRISM_PROPERTY_INDEX[objective])] + prism_args
-    proc = run_child(args, timeout, None)
-    row = {"peer": "prism-games", "peer_time_s": round(proc["wall_s"], 3)}
-    row.update(parse_prism_output(proc["stdout"] + "\n" + proc["stderr"]))
+    proc = harness.run_child(args, timeout)
+    row = {"peer": "prism-games", "peer_time_s": round(proc.wall_s, 3)}
+    row.update(parse_prism_output(proc.stdout + "\n" + proc.stderr))
     return row
 
 
@@ -324,23 +276,13 @@ def mismatch(a, b, tol: float = 1e-6) -> bool | None:
 # ---------------------------------------------------------------- results files
 
 def load_rows(path: Path) -> list[dict]:
-    if not path.is_file():
-        return []
-    with path.open() as fh:
-        return list(csv.DictReader(fh))
+    return harness.read_csv(path)
 
 
 def write_rows(results: Path, stem: str, rows: list[dict]) -> tuple[Path, Path]:
-    results.mkdir(parents=True, exist_ok=True)
-    csv_path, json_path = results / f"{stem}.csv", results / f"{stem}.json"
-    with csv_path.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow(r)
-    json_path.write_text(json.dumps([{k: r.get(k) for k in COLUMNS} for r in rows],
-                                    indent=1, default=str) + "\n")
-    return csv_path, json_path
+    return (harness.write_csv(results / f"{stem}.csv", COLUMNS, rows),
+            harness.write_json(results / f"{stem}.json", [{k: r.get(k) for k in COLUMNS}
+                                                          for r in rows]))
 
 
 def row_key(r: dict) -> tuple:
@@ -463,7 +405,10 @@ def main(argv=None) -> int:
                         strat = inst / f"strategy-{task.name}-{eng}.json" \
                             if want_first and i == 0 else None
                         cmd = solve_command(inst, task, eng, args.timeout, memory, extra, strat)
-                        runs.append(parse_solve_output(run_child(cmd, args.timeout + 30, memory)))
+                        load = harness.load_average()
+                        runs.append(parse_solve_output(
+                            harness.run_child(cmd, args.timeout + 30, memory)))
+                        runs[-1]["load_avg"] = load
                         if strat is not None and runs[-1].get("status") == "ok":
                             runs[-1]["first_move"] = first_move(inst, task, strat)
                     row = median_row(runs)

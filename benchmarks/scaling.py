@@ -10,7 +10,7 @@ Usage::
     python benchmarks/scaling.py --one 5x9 1to1 object-major   # one instance, prints JSON
 
 Each instance runs in a subprocess (``--one``) with a wall-clock timeout and an
-address-space limit; rows go to ``benchmarks/results/scaling.csv`` and
+address-space limit (``harness.run_child``); rows go to ``benchmarks/results/scaling.csv`` and
 ``scaling.json`` with per-phase times and DD sizes. The game is built as IR
 directly from docs/semantics.md 5.1 by :func:`pickplace_game` (rloc, hloc, turn and
 one variable per object), so the benchmark measures the engine, not the PDDL
@@ -20,17 +20,18 @@ pipeline; the scenario "lost" is pickplace-lost (section 6, P = 0.02).
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import os
-import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
+if str(HERE) not in sys.path:      # harness.py sits beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
 
 RG, HG = 0, 1
 
@@ -158,9 +159,7 @@ def run_one(size: str, scenario: str, order: str, engine: str, objective: str) -
             "time_ir_s": round(t_ir, 3),
             **{f"time_{k}_s": round(v, 3) for k, v in res.time_s.items()},
             "dd_nodes": json.dumps(st.get("dd_nodes", {})),
-            "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
-            "cpu_s": round(resource.getrusage(resource.RUSAGE_SELF).ru_utime
-                           + resource.getrusage(resource.RUSAGE_SELF).ru_stime, 2),
+            "peak_rss_mb": harness.peak_rss_mb(), "cpu_s": harness.cpu_seconds(),
             "sweeps": st.get("qualitative_sweeps")}
 
 
@@ -172,13 +171,8 @@ PHASES = ["build", "reach", "prob0", "prob1", "iterate", "strategy"]
 COLUMNS = (["instance", "objects", "locations", "scenario", "order", "engine", "objective",
             "status", "value", "lower", "upper", "states", "choices", "transitions",
             "product_states", "iterations", "time_total_s", "time_ir_s"]
-           + [f"time_{p}_s" for p in PHASES] + ["dd_nodes", "peak_rss_mb", "cpu_s", "wall_s"])
-
-
-def _limit(mem_bytes: int):
-    def f():
-        resource.setrlimit(resource.RLIMIT_AS, (mem_bytes, mem_bytes))
-    return f
+           + [f"time_{p}_s" for p in PHASES] + ["dd_nodes", "peak_rss_mb", "cpu_s", "wall_s",
+                                                  "load_avg"])
 
 
 def sweep(sizes, scenarios, orders, engines, timeout, memory, out_stem):
@@ -191,21 +185,20 @@ def sweep(sizes, scenarios, orders, engines, timeout, memory, out_stem):
                     objective = "pmax"
                     cmd = [sys.executable, str(Path(__file__)), "--one", size, scenario, order,
                            engine, objective]
-                    t0 = time.perf_counter()
                     row = {"instance": f"{scenario}-{size}", "scenario": scenario,
-                           "order": order, "engine": engine, "objective": objective}
-                    try:
-                        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
-                                           preexec_fn=_limit(memory),
-                                           env={**os.environ, "PYTHONPATH": str(HERE.parent)})
-                        if p.returncode == 0:
-                            row.update(json.loads(p.stdout.strip().splitlines()[-1]))
-                        else:
-                            row["status"] = "memory" if "Memory" in p.stderr else "error"
-                            sys.stderr.write(p.stderr[-2000:])
-                    except subprocess.TimeoutExpired:
+                           "order": order, "engine": engine, "objective": objective,
+                           "load_avg": harness.load_average()}
+                    p = harness.run_child(cmd, timeout, memory,
+                                          env={**os.environ, "PYTHONPATH": str(HERE.parent)})
+                    data = harness.last_json(p.stdout) if p.returncode == 0 else None
+                    if p.killed:
                         row["status"] = "timeout"
-                    row["wall_s"] = round(time.perf_counter() - t0, 2)
+                    elif data is not None:
+                        row.update(data)
+                    else:
+                        row["status"] = "memory" if "Memory" in p.stderr else "error"
+                        sys.stderr.write(p.stderr[-2000:])
+                    row["wall_s"] = round(p.wall_s, 2)
                     print(json.dumps({k: row.get(k) for k in
                                       ("instance", "order", "engine", "status", "value",
                                        "states", "wall_s", "time_total_s")}), flush=True)
@@ -215,13 +208,8 @@ def sweep(sizes, scenarios, orders, engines, timeout, memory, out_stem):
 
 
 def _write(rows, stem):
-    with open(RESULTS / f"{stem}.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow(r)
-    with open(RESULTS / f"{stem}.json", "w") as fh:
-        json.dump(rows, fh, indent=1)
+    harness.write_csv(RESULTS / f"{stem}.csv", COLUMNS, rows)
+    harness.write_json(RESULTS / f"{stem}.json", rows)
 
 
 def main(argv=None):

@@ -40,6 +40,7 @@ def _load(name: str):
 
 RUN = _load("run")
 PLOT = _load("plot")
+HARNESS = _load("harness")
 
 
 def _rows(path: Path) -> list[dict]:
@@ -205,12 +206,11 @@ def test_prism_peer_value_is_recorded_and_compared(tmp_path):
 # ---------------------------------------------------------------- pure helpers
 
 def test_solve_output_of_a_resource_limit_keeps_the_partial_bounds():
-    proc = {"returncode": 3, "stdout": "", "wall_s": 2.0, "maxrss_mb": 100.0,
-            "stderr": 'symsg: time limit\nsymsg: partial result: {"lower": 0.25, "upper": 0.75, '
-                      '"iterations": 12}\n'}
-    row = RUN.parse_solve_output(proc)
+    err = ('symsg: time limit\nsymsg: partial result: {"lower": 0.25, "upper": 0.75, '
+           '"iterations": 12}\n')
+    row = RUN.parse_solve_output(HARNESS.Child(3, "", err, 2.0, 100.0))
     assert (row["status"], row["lower"], row["upper"], row["iterations"]) == ("limit", 0.25, 0.75, 12)
-    killed = RUN.parse_solve_output(dict(proc, returncode=None, stderr=""))
+    killed = RUN.parse_solve_output(HARNESS.Child(None, "", "", 2.0, 100.0))
     assert killed["status"] == "timeout"
 
 
@@ -267,3 +267,50 @@ def test_sound_rows_agree_when_their_intervals_meet():
     plain = [row("symbolic", 0.5, 0.5, "plain"), row("explicit", 0.5 + 2e-6, 0.5 + 2e-6, "plain")]
     RUN.mark_agreement(plain)
     assert plain[0]["engines_agree"] is False
+
+
+# ---------------------------------------------------------------- the shared child runner
+
+def _python(code: str) -> list[str]:
+    return [sys.executable, "-c", code]
+
+
+def test_child_is_killed_at_the_timeout():
+    child = HARNESS.run_child(_python("import time; time.sleep(30)"), timeout=0.5)
+    assert child.killed and child.returncode is None
+    assert 0.5 <= child.wall_s < 10
+
+
+def test_child_output_exit_code_and_peak_memory():
+    # the child holds 200 MiB, so wait4's peak RSS must be at least that much
+    code = ("import sys, json; b = bytearray(200 * 2**20); b[::4096] = b'x' * len(b[::4096]); "
+            "print('noise'); print(json.dumps({'states': 7})); sys.exit(3)")
+    child = HARNESS.run_child(_python(code), timeout=60)
+    assert child.returncode == 3 and not child.killed
+    assert HARNESS.last_json(child.stdout) == {"states": 7}
+    assert child.maxrss_mb >= 200
+
+
+def test_child_address_space_limit_is_enforced():
+    code = "b = bytearray(2 * 2**30)"        # 2 GiB under a 1 GiB address space
+    child = HARNESS.run_child(_python(code), timeout=60, memory=1 << 30)
+    assert child.returncode == 1 and "MemoryError" in child.stderr
+    free = HARNESS.run_child(_python("b = bytearray(2**20)"), timeout=60, memory=1 << 30)
+    assert free.returncode == 0
+
+
+def test_results_files_round_trip(tmp_path):
+    rows = [{"a": 1, "b": {"x": 2}, "extra": "left out"}, {"a": "", "b": [1, 2]}]
+    path = HARNESS.write_csv(tmp_path / "r.csv", ["a", "b"], rows)
+    path.write_text("# a note above the header\n" + path.read_text())
+    back = HARNESS.read_csv(path)
+    assert back == [{"a": "1", "b": '{"x": 2}'}, {"a": "", "b": "[1, 2]"}]
+    assert not (tmp_path / "r.csv.tmp").exists()
+    assert HARNESS.read_csv(tmp_path / "absent.csv") == []
+
+
+def test_sizes_and_last_lines():
+    assert [HARNESS.parse_size(t) for t in ("8G", "1.5g", "512M", "64K", "100")] == \
+        [8 << 30, 3 << 29, 512 << 20, 64 << 10, 100]
+    assert HARNESS.last_json("x\n[1, 2]\n") is None and HARNESS.last_json("") is None
+    assert HARNESS.last_line("a\n\nb  \n\n") == "b"
