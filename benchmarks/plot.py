@@ -1,123 +1,177 @@
-"""Plot benchmark results: time and peak memory against states, per engine, log axes.
+"""Plot the benchmarks: time and peak memory against states, log-log, one chart per family.
 
-Usage: ``python benchmarks/plot.py [FAMILY ...] [--results-dir DIR]`` (default: the
-sweeps of run.py found under benchmarks/results/: pickplace, pickplace-lost; any CSV
-with ``engine`` and ``states`` columns can be named). Writes ``<family>-time.png`` (wall-clock time per run, plus the
-synthesis phases as dashed lines) and ``<family>-memory.png`` (peak RSS) next to the
-CSV. One curve per engine and scenario/task; the crossover of two engines' time curves
-(the first size from which one is faster for good) is marked with a dotted line.
-Needs the ``benchmarks`` extra (matplotlib).
+Usage: ``python benchmarks/plot.py [FAMILY ...] [--results-dir DIR] [--reference-dir DIR]``
+
+Families (default: all of them): ``pickplace-1to1``, ``pickplace-prob`` (the paper's
+pick-and-place, docs/semantics.md 5.1) and ``pickplace-lost`` (section 6). Each chart
+shows, against the reachable states of the game:
+
+- one curve per symsg engine, from the results files that run the family end to end
+  from PDDL (``run.py``): on pick-and-place ``pickplace.csv`` (the committed rows are
+  plain mode; Prob0 and Prob1 decide these games, so the values are exact) and ``auto-choice.csv`` for the
+  engines that file adds, on pickplace-lost ``certified.csv`` (certified, the default);
+  time is the wall time of the whole child process (interpreter start included),
+  memory its peak RSS; the points of one object count are joined by a line;
+- PRISM-games 3.2.4 from ``benchmarks/reference/prism-games-3.2.4.csv``, one curve per
+  engine and epsilon, wall time and peak RSS of the whole process; a run stopped at its
+  time limit is an open marker at the limit (the time it would need is larger);
+- on pick-and-place, the paper's own figures (Tables I and II, model construction plus
+  synthesis, on the authors' machine), time only.
+
+The times of the peer and of the paper come from other runs (and the paper's from
+another machine): the charts show slopes and orders of magnitude, the report's tables
+the figures. Writes ``<family>-time.png`` and ``<family>-memory.png`` into the results
+folder. Needs the ``benchmarks`` extra (matplotlib).
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
-from collections import defaultdict
+from dataclasses import dataclass
 from pathlib import Path
 
-RESULTS = Path(__file__).resolve().parent / "results"
-#: the families of run.py that sweep sizes (the default set to plot)
-SWEEPS = ("pickplace", "pickplace-lost")
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
+REFERENCE = HERE / "reference"
+if str(HERE) not in sys.path:      # harness.py sits beside this script
+    sys.path.insert(0, str(HERE))
+
+import harness  # noqa: E402
 
 
-def _label(r: dict) -> str:
-    parts = [r["engine"]]
-    if r.get("scenario") not in (None, "", "-"):
-        parts.append(r["scenario"])
-    elif r.get("task") not in (None, "", "-"):
-        parts.append(r["task"])
-    if r.get("mode") not in (None, "", "plain"):
-        parts.append(r["mode"])
-    return parts[0] + (f" ({', '.join(parts[1:])})" if parts[1:] else "")
+@dataclass(frozen=True)
+class Family:
+    """Where a chart's points come from."""
+
+    title: str
+    #: (results stem, instance-name prefix, engines to take from it (empty: every engine),
+    #: the mode of the rows to take: ``plain``, ``sound`` or empty: any)
+    sources: tuple[tuple[str, str, tuple[str, ...], str], ...]
+    prism: tuple[str, str]          # (family, scenario) in the PRISM-games reference file
+    paper: str | None = None        # scenario of the paper's tables, if it has this family
 
 
-def series(rows: list[dict], key: str) -> dict[str, list[tuple[float, float]]]:
-    """``{curve label: [(states, value of key), ...]}`` over the ok rows, sorted by states."""
-    out: dict = defaultdict(dict)
-    for r in rows:
-        if r.get("status") != "ok":
-            continue
-        try:
-            x, y = float(r["states"]), float(r[key])
-        except (TypeError, ValueError, KeyError):
-            continue
-        out[_label(r)][x] = max(y, 1e-4)   # one point per size; log axes need y > 0
-    return {k: sorted(v.items()) for k, v in out.items()}
+FAMILIES = {
+    "pickplace-1to1": Family(
+        "pick-and-place, 1:1 human",
+        (("pickplace", "pickplace-1to1-", (), ""),
+         ("auto-choice", "pickplace-1to1-", ("auto", "hybrid"), "sound")),
+        ("pickplace", "1to1"), "1to1"),
+    "pickplace-prob": Family(
+        "pick-and-place, probabilistic human termination",
+        (("pickplace", "pickplace-prob-", (), ""),
+         ("auto-choice", "pickplace-prob-", ("auto", "hybrid"), "sound")),
+        ("pickplace", "prob"), "prob"),
+    "pickplace-lost": Family(
+        "pickplace-lost (P = 0.02)",
+        (("certified", "pickplace-lost-", (), "sound"),),
+        ("pickplace-lost-0.02", "prob")),
+}
+
+#: the measured quantity per chart: (symsg column, PRISM-games column, axis label)
+METRICS = {"time": ("time_total_s", "wall_s", "wall-clock time per run (s)"),
+           "memory": ("peak_rss_mb", "max_rss_mb", "peak memory (MB)")}
 
 
-def crossover(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> float | None:
-    """The first x (common to both series) from which a < b for all larger common x.
+@dataclass
+class Curve:
+    """One engine's points on a chart: ``points[objects][states]`` finished runs,
+    ``stopped[states]`` runs cut at a limit. The points of one object count form one
+    line (more locations, more states): sizes with other object counts lie elsewhere."""
 
-    None when a is never faster for good, or when it is faster from the very first
-    common point (no crossing then).
-    """
-    common = sorted(set(x for x, _ in a) & set(x for x, _ in b))
-    da, db = dict(a), dict(b)
-    for i, x in enumerate(common):
-        if all(da[c] < db[c] for c in common[i:]):
-            return x if i > 0 else None
-    return None
+    label: str
+    points: dict[int, dict[float, float]]
+    stopped: dict[float, float]
+    peer: bool = False
 
+    def lines(self) -> list[list[tuple[float, float]]]:
+        return [sorted(pts.items()) for _, pts in sorted(self.points.items())]
 
-def _engine(label: str) -> str:
-    return label.split()[0]
-
-
-def _rest(label: str) -> str:
-    return label[len(_engine(label)):]
+    def size(self) -> int:
+        return sum(len(pts) for pts in self.points.values())
 
 
-def plot_family(csv_path: Path) -> list[Path]:
+def _number(x) -> float | None:
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return None
+
+
+def _symsg_label(r: dict) -> str:
+    mode = r.get("mode") or "plain"
+    return f"symsg {r['engine']}" + ("" if mode.startswith("sound") else f" ({mode})")
+
+
+def curves(name: str, metric: str, results: Path = RESULTS,
+           reference: Path = REFERENCE) -> list[Curve]:
+    """The curves of one chart (``metric`` is ``time`` or ``memory``)."""
+    fam = FAMILIES[name]
+    ours_key, peer_key, _ = METRICS[metric]
+    out: dict[str, Curve] = {}
+
+    def add(label: str, objects, x, y, stopped: bool = False, peer: bool = False) -> None:
+        x, y = _number(x), _number(y)
+        if x is None or y is None:
+            return
+        c = out.setdefault(label, Curve(label, {}, {}, peer))
+        y = max(y, 1e-3)                 # log axes need y > 0
+        if stopped:
+            c.stopped[x] = y
+        else:
+            c.points.setdefault(int(objects), {})[x] = y
+
+    for stem, prefix, engines, mode in fam.sources:
+        for r in harness.read_csv(results / f"{stem}.csv"):
+            if r.get("status") == "ok" and r.get("instance", "").startswith(prefix) and \
+                    (not engines or r.get("engine") in engines) and mode in ("", r.get("mode")):
+                add(_symsg_label(r), r["objects"], r.get("states"), r.get(ours_key))
+    family, scenario = fam.prism
+    for r in harness.read_csv(reference / "prism-games-3.2.4.csv"):
+        if r["family"] == family and r["scenario"] == scenario:
+            add(f"PRISM-games {r['engine']}, eps {r['epsilon']}", r["objects"], r["states"],
+                r[peer_key], stopped=r["status"] != "ok", peer=True)
+    if fam.paper and metric == "time":
+        for r in harness.read_csv(reference / "paper-tables.csv"):
+            if r["scenario"] == fam.paper:
+                add("paper (PRISM-games, authors' machine)", r["objects"], r["states"],
+                    float(r["model_construction_s"]) + float(r["synthesis_s"]), peer=True)
+    return [c for _, c in sorted(out.items())]
+
+
+def plot_family(name: str, results: Path = RESULTS, reference: Path = REFERENCE) -> list[Path]:
+    """Write ``<name>-time.png`` and ``<name>-memory.png``; charts without points are skipped."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    with csv_path.open() as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "engine" not in rows[0] or "states" not in rows[0]:
-        return []
-    family = csv_path.stem
     written = []
-    for key, ylabel, suffix in (("time_total_s", "wall-clock time per run (s)", "time"),
-                                ("peak_rss_mb", "peak memory (MB)", "memory")):
-        ser = series(rows, key)
-        if all(len(v) < 2 for v in ser.values()):
-            continue   # single instances (deadlock, tic-tac-toe) make no curve
-        fig, ax = plt.subplots(figsize=(7.0, 4.6))
-        colours = {}
-        for label, pts in sorted(ser.items()):
-            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=label)
-            colours[label] = line.get_color()
-        if suffix == "time":
-            synth = series(rows, "time_synth_s")
-            for label, pts in sorted(synth.items()):
-                if label in colours:
-                    ax.plot([p[0] for p in pts], [p[1] for p in pts], linestyle="--",
-                            color=colours[label], alpha=0.6, linewidth=1,
-                            label=f"{label}: synthesis only")
-            labels = sorted(ser)
-            for i, la in enumerate(labels):
-                for lb in labels[i + 1:]:
-                    if _engine(la) == _engine(lb) or _rest(la) != _rest(lb):
-                        continue
-                    for first, second in ((la, lb), (lb, la)):
-                        x = crossover(ser[first], ser[second])
-                        if x is not None:
-                            ax.axvline(x, color="grey", linestyle=":")
-                            ax.annotate(f"{_engine(first)} faster from here{_rest(first)}",
-                                        (x, ax.get_ylim()[1]), fontsize=7, rotation=90,
-                                        va="top", ha="right")
+    for metric, (_, _, ylabel) in METRICS.items():
+        found = [c for c in curves(name, metric, results, reference) if c.size() or c.stopped]
+        if not any(c.size() >= 2 for c in found if not c.peer):
+            continue
+        fig, ax = plt.subplots(figsize=(9.0, 4.8))
+        cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        for i, c in enumerate(found):
+            style = {"linestyle": "--", "marker": "s"} if c.peer else {"marker": "o"}
+            colour = cycle[i % len(cycle)]
+            for j, pts in enumerate(c.lines()):
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour,
+                        label=c.label if j == 0 else None, **style)
+            if c.stopped:
+                xs, ys = zip(*sorted(c.stopped.items()))
+                ax.scatter(xs, ys, marker=style["marker"], facecolors="none", s=60,
+                           edgecolors=colour, label=f"{c.label}: stopped at the limit")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("reachable states of the game")
         ax.set_ylabel(ylabel)
-        ax.set_title(f"{family}: {ylabel.split(' (')[0]} vs states")
+        ax.set_title(f"{FAMILIES[name].title}: {ylabel.split(' (')[0]}")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
-        out = csv_path.with_name(f"{family}-{suffix}.png")
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        out = results / f"{name}-{metric}.png"
         fig.tight_layout()
         fig.savefig(out, dpi=110)
         plt.close(fig)
@@ -127,14 +181,16 @@ def plot_family(csv_path: Path) -> list[Path]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("families", nargs="*", help="CSV stems under the results dir (default: all)")
+    ap.add_argument("families", nargs="*", metavar="FAMILY",
+                    help=f"one of {', '.join(FAMILIES)} (default: all)")
     ap.add_argument("--results-dir", default=str(RESULTS))
+    ap.add_argument("--reference-dir", default=str(REFERENCE))
     args = ap.parse_args(argv)
-    results = Path(args.results_dir)
-    families = args.families or [f for f in SWEEPS if (results / f"{f}.csv").is_file()]
-    paths = [results / f"{f}.csv" for f in families]
-    for p in paths:
-        for out in plot_family(p):
+    unknown = [f for f in args.families if f not in FAMILIES]
+    if unknown:
+        ap.error(f"unknown family {unknown[0]!r}; expected one of {', '.join(FAMILIES)}")
+    for name in args.families or FAMILIES:
+        for out in plot_family(name, Path(args.results_dir), Path(args.reference_dir)):
             print(out)
     return 0
 

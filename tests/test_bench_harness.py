@@ -1,4 +1,4 @@
-"""The benchmark harness (benchmarks/run.py) and its plots, on tiny instances.
+"""The benchmark harness (benchmarks/harness.py, run.py) and its plots.
 
 Runs the real harness (``symsg solve --json`` as child processes) on pick-and-place
 2 x 5, both scenarios and both engines, into a temporary results folder, and checks
@@ -21,8 +21,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).parent))
 import reference_models as R  # noqa: E402
@@ -114,11 +112,35 @@ def test_harness_resumes_without_rerunning(sweep):
 def test_plots_are_written(sweep):
     pytest.importorskip("matplotlib")
     tmp = sweep[0]
-    written = PLOT.main(["pickplace", "--results-dir", str(tmp / "res")])
-    assert written == 0
-    for suffix in ("time", "memory"):
-        png = tmp / "res" / f"pickplace-{suffix}.png"
-        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert PLOT.main(["pickplace-1to1", "pickplace-prob", "--results-dir", str(tmp / "res")]) == 0
+    for name in ("pickplace-1to1", "pickplace-prob"):
+        for suffix in ("time", "memory"):
+            png = tmp / "res" / f"{name}-{suffix}.png"
+            assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_curves_hold_every_engine_and_the_peers(sweep):
+    """The chart's points are the sweep's rows and the reference files' rows, one line
+    per object count, PRISM-games' stopped runs apart."""
+    res = sweep[0] / "res"
+    ref = ROOT / "benchmarks" / "reference"
+    got = {c.label: c for c in PLOT.curves("pickplace-prob", "time", res, ref)}
+    sweep_rows = [r for r in _rows(res / "pickplace.csv") if r["scenario"] == "prob"]
+    for engine in ("symbolic", "explicit"):
+        mine = {(int(r["objects"]), float(r["states"])): float(r["time_total_s"])
+                for r in sweep_rows if r["engine"] == engine}
+        curve = got[f"symsg {engine}"]         # the sweep ran certified (the default)
+        assert {(o, x): y for o, pts in curve.points.items() for x, y in pts.items()} == mine
+    prism = [r for r in HARNESS.read_csv(ref / "prism-games-3.2.4.csv")
+             if r["family"] == "pickplace" and r["scenario"] == "prob"]
+    peer = got["PRISM-games mtbdd, eps 1e-10"]
+    assert sorted(peer.points[5].items()) == sorted(
+        (float(r["states"]), float(r["wall_s"])) for r in prism if r["status"] == "ok")
+    assert set(peer.stopped) == {float(r["states"]) for r in prism if r["status"] != "ok"}
+    paper = got["paper (PRISM-games, authors' machine)"]
+    assert set(paper.points) == {3}          # Table I: three objects; Table II is 1to1 only
+    memory = {c.label for c in PLOT.curves("pickplace-prob", "memory", res, ref)}
+    assert "paper (PRISM-games, authors' machine)" not in memory
 
 
 # ---------------------------------------------------------------- the PRISM-games peer
@@ -234,26 +256,6 @@ def test_quick_sizes_include_the_papers():
     assert {f"{n}x8" for n in range(1, 6)} <= quick
 
 
-points = st.lists(st.tuples(st.integers(1, 12), st.floats(0.01, 100)), min_size=1, max_size=8,
-                  unique_by=lambda p: p[0])
-
-
-@settings(max_examples=200, deadline=None)
-@given(points, points)
-def test_crossover_matches_its_definition(a, b):
-    a, b = sorted(a), sorted(b)
-    x = PLOT.crossover(a, b)
-    da, db = dict(a), dict(b)
-    common = sorted(set(da) & set(db))
-    faster_from = [c for i, c in enumerate(common) if all(da[d] < db[d] for d in common[i:])]
-    if not faster_from or faster_from[0] == common[0]:
-        assert x is None
-    else:
-        assert x == faster_from[0]
-        before = common[common.index(x) - 1]
-        assert da[before] >= db[before]
-
-
 def test_sound_rows_agree_when_their_intervals_meet():
     def row(engine, lo, hi, mode="sound"):
         return {"status": "ok", "instance": "i", "task": "pmax", "mode": mode, "engine": engine,
@@ -314,3 +316,4 @@ def test_sizes_and_last_lines():
         [8 << 30, 3 << 29, 512 << 20, 64 << 10, 100]
     assert HARNESS.last_json("x\n[1, 2]\n") is None and HARNESS.last_json("") is None
     assert HARNESS.last_line("a\n\nb  \n\n") == "b"
+
