@@ -64,12 +64,12 @@ COLUMNS = ["family", "instance", "objects", "locations", "scenario", "task", "en
 MODEL_PHASES = ("parse", "ground", "build", "reach")
 SYNTH_PHASES = ("prob0", "prob1", "iterate", "strategy")
 
-# The paper's pick-and-place rows (Fig. 3 and Tables I/II): |O| = 3 over a range of
-# locations, |L| = 8 over 1..5 objects, and |O| = 5 up to 9 locations (its Python
+# The paper's pick-and-place sizes (Fig. 3 and Tables I/II): |O| = 3 over 5..13
+# locations, |L| = 8 over 1..5 objects, and |O| = 5 over 4..9 locations (its Python
 # generator ran out of memory at 5 x 10), both scenarios. --quick runs exactly these.
 PAPER_SIZES = {
-    "pickplace": ["3x5", "3x6", "3x7", "3x8", "3x9", "3x10", "3x11",
-                  "1x8", "2x8", "4x8", "5x8", "5x5", "5x6", "5x7", "5x9"],
+    "pickplace": ["3x5", "3x6", "3x7", "3x8", "3x9", "3x10", "3x11", "3x13",
+                  "1x8", "2x8", "4x8", "5x8", "5x4", "5x5", "5x6", "5x7", "5x9"],
 }
 QUICK = {
     "pickplace": PAPER_SIZES["pickplace"],
@@ -79,8 +79,8 @@ QUICK = {
     "arch": ["-"],
 }
 FULL = {
-    "pickplace": PAPER_SIZES["pickplace"] + ["3x13", "3x16", "5x10", "5x12", "6x10", "8x12",
-                                             "8x16", "10x14", "10x20"],
+    "pickplace": PAPER_SIZES["pickplace"] + ["3x16", "5x10", "5x12", "6x10", "8x12", "8x16",
+                                             "10x14", "10x20"],
     "pickplace-lost": ["3x7", "3x9", "3x11", "4x8", "5x8", "5x9"],
     "deadlock": ["-"],
     "tictactoe": ["-"],

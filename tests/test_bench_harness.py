@@ -1,4 +1,4 @@
-"""The benchmark harness (benchmarks/harness.py, run.py) and its plots.
+"""The benchmark harness (benchmarks/harness.py, run.py), its plots and the report.
 
 Runs the real harness (``symsg solve --json`` as child processes) on pick-and-place
 2 x 5, both scenarios and both engines, into a temporary results folder, and checks
@@ -250,12 +250,6 @@ def test_tasks_of_each_family():
     assert [t.objective for t in RUN.family_tasks("pickplace", "rmax")] == ["rmax"]
 
 
-def test_quick_sizes_include_the_papers():
-    quick = set(RUN.QUICK["pickplace"])
-    assert {"3x7", "3x11", "5x8", "5x9"} <= quick
-    assert {f"{n}x8" for n in range(1, 6)} <= quick
-
-
 def test_sound_rows_agree_when_their_intervals_meet():
     def row(engine, lo, hi, mode="sound"):
         return {"status": "ok", "instance": "i", "task": "pmax", "mode": mode, "engine": engine,
@@ -317,3 +311,61 @@ def test_sizes_and_last_lines():
     assert HARNESS.last_json("x\n[1, 2]\n") is None and HARNESS.last_json("") is None
     assert HARNESS.last_line("a\n\nb  \n\n") == "b"
 
+
+# ---------------------------------------------------------------- the reproduction report
+
+REPORT = ROOT / "papers" / "icra2024-stochastic-games"
+
+
+def _make_report():
+    spec = importlib.util.spec_from_file_location("make_report", REPORT / "make_report.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_report_is_what_make_report_writes(tmp_path):
+    """The committed README is make_report.py's output on the committed results: rerunning
+    it changes nothing, and --check says so (exit 0), and notices a stale table (exit 1)."""
+    copy = tmp_path / "README.md"
+    text = (REPORT / "README.md").read_text(encoding="utf-8")
+    copy.write_text(text, encoding="utf-8")
+    mk = _make_report()
+    assert mk.main(["--check", "--readme", str(copy)]) == 0
+    assert mk.main(["--readme", str(copy)]) == 0
+    assert copy.read_text(encoding="utf-8") == text
+    stale = text.replace("| II | 1to1 | 5 | 4 | 148 | = | 387 | = |", "| II | 1to1 | 5 | 4 | 1 | = | 1 | = |")
+    assert stale != text
+    copy.write_text(stale, encoding="utf-8")
+    assert mk.main(["--check", "--readme", str(copy)]) == 1
+
+
+def test_committed_counts_are_the_papers():
+    """docs/semantics.md 5.1 reproduces the paper's games exactly: every row of its Tables I
+    and II has a committed symsg run with the same states and transitions."""
+    paper = HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv")
+    assert len(paper) == 14 and {r["table"] for r in paper} == {"I", "II"}
+    ours = {(r["instance"], r["engine"]): r
+            for r in HARNESS.read_csv(ROOT / "benchmarks" / "results" / "pickplace.csv")
+            if r["status"] == "ok"}
+    for p in paper:
+        name = f"pickplace-{p['scenario']}-{p['objects']}x{p['locations']}"
+        for engine in ("symbolic", "explicit"):
+            r = ours[(name, engine)]
+            assert (int(r["states"]), int(r["transitions"])) == \
+                (int(p["states"]), int(p["transitions"])), (name, engine)
+
+
+def test_paper_rows_match_the_reference_model_where_it_enumerates():
+    """The paper's small rows against the independent enumerator (not symsg's code)."""
+    for p in HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv"):
+        if int(p["states"]) <= 10_000:
+            ref = R.counts(R.pickplace(int(p["objects"]), int(p["locations"]), p["scenario"]))
+            assert (ref.states, ref.transitions) == (int(p["states"]), int(p["transitions"]))
+
+
+def test_quick_sweep_covers_every_row_of_the_papers_tables():
+    quick = set(RUN.QUICK["pickplace"])
+    assert {f"{n}x8" for n in range(1, 6)} <= quick          # Fig. 3: 8 locations, 1-5 objects
+    for p in HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv"):
+        assert f"{p['objects']}x{p['locations']}" in quick

@@ -10,14 +10,16 @@ The report (README.md next to this script) holds marked sections::
 
 and this script rewrites the text between each pair from the CSV files that
 ``benchmarks/run.py`` (and the other benchmark scripts) wrote, so no figure in a
-table is typed by hand. ``--check`` exits 1 if the README is not up to date.
-A missing results file leaves a note with the command that makes it.
+table is typed by hand. Figures from elsewhere come from
+``benchmarks/reference/``: the paper's Tables I and II (``paper-tables.csv``) and
+PRISM-games 3.2.4's measurements (``prism-games-3.2.4.csv``), each file saying in
+its header where its figures come from. ``--check`` exits 1 if the README is not
+up to date. A missing results file leaves a note with the command that makes it.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import re
@@ -26,19 +28,28 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-RESULTS = ROOT / "benchmarks" / "results"
+BENCHMARKS = ROOT / "benchmarks"
+RESULTS = BENCHMARKS / "results"
+REFERENCE = BENCHMARKS / "reference"
 README = HERE / "README.md"
+if str(BENCHMARKS) not in sys.path:
+    sys.path.insert(0, str(BENCHMARKS))
 
-PAPER_SIZES = ["3x5", "3x6", "3x7", "3x8", "3x9", "3x10", "3x11",
-               "1x8", "2x8", "4x8", "5x8", "5x5", "5x6", "5x7", "5x9"]
+import harness  # noqa: E402  (benchmarks/harness.py: the results files' reader)
+import run  # noqa: E402  (benchmarks/run.py: the paper's sizes)
+
+PAPER_SIZES = run.PAPER_SIZES["pickplace"]
 
 
 def read(stem: str) -> list[dict] | None:
+    """The rows of ``benchmarks/results/<stem>.csv`` (None if the file is not there)."""
     path = RESULTS / f"{stem}.csv"
-    if not path.is_file():
-        return None
-    with path.open() as fh:
-        return list(csv.DictReader(fh))
+    return harness.read_csv(path) if path.is_file() else None
+
+
+def reference(stem: str) -> list[dict]:
+    """The rows of ``benchmarks/reference/<stem>.csv``: figures from the paper or a peer."""
+    return harness.read_csv(REFERENCE / f"{stem}.csv")
 
 
 def num(x, digits: int = 3) -> str:
@@ -101,7 +112,7 @@ def status_cell(r: dict | None, text: str) -> str:
 
 # ---------------------------------------------------------------- the tables
 
-def pickplace_table(sizes: list[str], note_paper: bool) -> str:
+def pickplace_table(sizes: list[str]) -> str:
     rows = read("pickplace")
     if rows is None:
         return missing("python benchmarks/run.py pickplace --quick")
@@ -124,17 +135,62 @@ def pickplace_table(sizes: list[str], note_paper: bool) -> str:
                 cells.append(status_cell(r, secs((r or {}).get("time_synth_s"))))
             cells += [status_cell(s, num((s or {}).get("peak_rss_mb"), 0)),
                       status_cell(e, num((e or {}).get("peak_rss_mb"), 0))]
-            if note_paper:
-                cells.append("see paper, Table I/II")
             out.append(cells)
     header = ["scenario", "\\|O\\|", "\\|L\\|", "states", "choices", "transitions", "Pmax",
               "engines agree", "sym. model (s)", "sym. synthesis (s)", "expl. model (s)",
               "expl. synthesis (s)", "sym. RSS (MB)", "expl. RSS (MB)"]
-    if note_paper:
-        header.append("paper (states, transitions, times)")
     if not out:
         return missing("python benchmarks/run.py pickplace --quick")
     return table(header, out)
+
+
+def _pickplace_rows() -> dict:
+    """symsg's pick-and-place rows by (instance, engine); plain mode, as the paper ran."""
+    return by([r for r in read("pickplace") or [] if r.get("mode", "plain") == "plain"],
+              "instance", "engine")
+
+
+def _same(paper: str, ours) -> str:
+    if ours in (None, ""):
+        return "–"
+    return "=" if int(paper) == int(ours) else f"**{num(ours)}**"
+
+
+def _ratio(a: float, b: float) -> str:
+    """``a / b`` as a factor: one decimal below 10, whole numbers above."""
+    r = a / b
+    return f"{r:.1f}x" if r < 10 else f"{r:.0f}x"
+
+
+def paper_tables_table() -> str:
+    """The paper's Tables I and II row by row, next to symsg's counts and times."""
+    idx = _pickplace_rows()
+    out = []
+    for p in reference("paper-tables"):
+        name = f"pickplace-{p['scenario']}-{p['objects']}x{p['locations']}"
+        s, e = idx.get((name, "symbolic")), idx.get((name, "explicit"))
+        ref = s if s and s.get("status") == "ok" else e
+        if ref is None:
+            out.append([p["table"], p["scenario"], p["objects"], p["locations"],
+                        num(p["states"]), "not run"] + ["–"] * 9)
+            continue
+        paper_total = float(p["model_construction_s"]) + float(p["synthesis_s"])
+        ours = [float(r["time_model_s"]) + float(r["time_synth_s"]) for r in (s, e)
+                if r and r.get("status") == "ok"]
+        out.append([p["table"], p["scenario"], p["objects"], p["locations"],
+                    num(p["states"]), _same(p["states"], ref.get("states")),
+                    num(p["transitions"]), _same(p["transitions"], ref.get("transitions")),
+                    secs(p["model_construction_s"]),
+                    *[status_cell(r, secs((r or {}).get("time_model_s"))) for r in (s, e)],
+                    secs(p["synthesis_s"]),
+                    *[status_cell(r, secs((r or {}).get("time_synth_s"))) for r in (s, e)],
+                    _ratio(paper_total, min(ours)) if ours and min(ours) > 0 else "–"])
+    if not out:
+        return missing("the paper's tables: benchmarks/reference/paper-tables.csv")
+    return table(["table", "scenario", "\\|O\\|", "\\|L\\|", "paper states", "symsg",
+                  "paper transitions", "symsg", "paper model (s)", "sym. model (s)",
+                  "expl. model (s)", "paper synthesis (s)", "sym. synthesis (s)",
+                  "expl. synthesis (s)", "paper / symsg (model + synthesis)"], out)
 
 
 def pickplace_beyond_table() -> str:
@@ -207,12 +263,17 @@ def sound_gap_table() -> str:
                   "plain value inside?", "iterations plain / sound"], out)
 
 
-#: PRISM-games 3.2.4's best wall time (engine, seconds) on pickplace-lost (P = 0.02) at
-#: epsilon 1e-10 (what it needs to be within 1e-6: it stops on successive iterates),
-#: measured on a 2-core, 24 GiB machine like ours under load (+-50 %), structured
-#: PRISM-language model, JVM start included; 5 x 9 did not finish in 600 s
-PRISM_LOST = {"3x7": ("MTBDD", 8.7), "4x7": ("MTBDD", 45.8), "3x11": ("MTBDD", 41.5),
-              "5x8": ("MTBDD", 345.3), "5x9": ("MTBDD", None)}
+def prism_best(family: str, size: str, epsilon: str = "1e-10") -> tuple[str, float | None]:
+    """PRISM-games 3.2.4's fastest finished engine on an instance at ``epsilon`` (from
+    benchmarks/reference/), as (engine, wall seconds); (engine, None) if none finished."""
+    n, l = size.split("x")
+    runs = [r for r in reference("prism-games-3.2.4") if r["family"] == family
+            and r["objects"] == n and r["locations"] == l and r["epsilon"] == epsilon]
+    done = [r for r in runs if r["status"] == "ok"]
+    if done:
+        best = min(done, key=lambda r: float(r["wall_s"]))
+        return best["engine"].upper(), float(best["wall_s"])
+    return ("/".join(sorted({r["engine"].upper() for r in runs})) or "–"), None
 
 
 def certified_table() -> str:
@@ -226,7 +287,7 @@ def certified_table() -> str:
     for (inst, eng, mode), r in sorted(idx.items(), key=lambda kv: (
             int(kv[1]["objects"]), int(kv[1]["locations"]), kv[0][2] != "sound", kv[0][1])):
         size = f"{r['objects']}x{r['locations']}"
-        peer, peer_s = PRISM_LOST.get(size, ("–", None))
+        peer, peer_s = prism_best("pickplace-lost-0.02", size)
         ok = r.get("status") == "ok"
         wall = float(r["time_total_s"]) if ok and r.get("time_total_s") else None
         ratio = f"{peer_s / wall:.1f}x" if peer_s and wall else "–"
@@ -322,33 +383,53 @@ def simple_table(stem: str, cmd: str) -> str:
                  + (["robot's first move"] if moves else []), out)
 
 
+def _symsg_for(peer: dict) -> dict | None:
+    """symsg's row for the instance of a PRISM-games measurement: pick-and-place end to end
+    from PDDL (symbolic engine), pickplace-lost by the default (auto, certified)."""
+    size = f"{peer['objects']}x{peer['locations']}"
+    if peer["family"] == "pickplace":
+        return _pickplace_rows().get((f"pickplace-{peer['scenario']}-{size}", "symbolic"))
+    lost = peer["family"].rsplit("-", 1)[1]
+    rows = by(read("certified") or [], "instance", "engine", "mode")
+    return rows.get((f"pickplace-lost-{size}-p{lost}", "auto", "sound"))
+
+
+def _interval(r: dict) -> str:
+    if r.get("certified") in ("True", True) and r.get("lower") not in (None, "") and \
+            r.get("lower") != r.get("upper"):
+        return f"[{value(r['lower'])}, {value(r['upper'])}]"
+    return value(r.get("value"))
+
+
 def anchors_table() -> str:
-    """The project's PRISM-games figures next to ours for the same instances."""
-    pp = by(read("pickplace") or [], "instance", "engine")
-    lost = by([r for r in (read("pickplace-lost") or []) if r.get("mode") == "plain"],
-              "instance", "engine")
-    anchors = [
-        ("pickplace-1to1-3x7", pp, "explicit: 1.9 s import + 2.5 s solve"),
-        ("pickplace-prob-3x11", pp, "explicit: 12.5 s import + 139 s solve"),
-        ("pickplace-1to1-5x8", pp, "explicit: 53 s import + 347 s solve, 9 GB"),
-        ("pickplace-1to1-5x12", pp, "MTBDD (structured model): 5 s"),
-        ("pickplace-1to1-5x16", pp, "MTBDD (structured model): 6 s"),
-        ("pickplace-1to1-8x12", pp, "MTBDD: not finished in 10 min (Prob0 alone 376 s)"),
-        ("pickplace-lost-3x7-p0.02", lost, "MTBDD 7 s / explicit 8 s"),
-        ("pickplace-lost-3x11-p0.02", lost, "MTBDD 17 s / explicit 100 s"),
-        ("pickplace-lost-5x8-p0.02", lost, "MTBDD 198 s, 1.1 GB / explicit 495 s, 9.2 GB"),
-    ]
+    """Every PRISM-games 3.2.4 measurement of benchmarks/reference/ next to symsg's run of
+    the same instance."""
     out = []
-    for name, idx, prism in anchors:
-        s, e = idx.get((name, "symbolic")), idx.get((name, "explicit"))
-        ref = s if s and s.get("status") == "ok" else e
-        cells = [name, num((ref or {}).get("states")), prism]
-        for r in (s, e):
-            cells.append(status_cell(r, f"{secs(r.get('time_total_s'))} s, "
-                                        f"{num(r.get('peak_rss_mb'), 0)} MB" if r else ""))
-        out.append(cells)
-    return table(["instance", "states", "PRISM-games 3.2.4 (measured)",
-                  "symsg symbolic (wall, RSS)", "symsg explicit (wall, RSS)"], out)
+    for peer in sorted(reference("prism-games-3.2.4"), key=lambda r: (
+            r["family"], r["scenario"], int(r["states"]), r["engine"], -float(r["epsilon"]))):
+        mine = _symsg_for(peer)
+        ok = mine is not None and mine.get("status") == "ok"
+        prism_s, ours_s = float(peer["wall_s"]), float(mine["time_total_s"]) if ok else None
+        ratio = "–"
+        if ours_s:
+            ratio = f"{prism_s / ours_s:.1f}x" if peer["status"] == "ok" else \
+                f"> {prism_s / ours_s:.0f}x"
+        scen = "lost" if peer["family"].startswith("pickplace-lost") else peer["scenario"]
+        out.append([f"{scen} {peer['objects']}x{peer['locations']}", num(peer["states"]),
+                    _same(peer["states"], mine.get("states")) if ok else "–",
+                    peer["engine"], peer["epsilon"],
+                    f"{peer['status']}, {secs(peer['wall_s'])} s, {num(peer['max_rss_mb'])} MB",
+                    value(peer["value"]) if peer["value"] else "–",
+                    f"{mine['engine']}, {mine['mode']}" if mine else "not run",
+                    f"{secs(mine['time_total_s'])} s, {num(mine.get('peak_rss_mb'), 0)} MB"
+                    if ok else status_cell(mine, ""),
+                    _interval(mine) if ok else "–", ratio])
+    if not out:
+        return missing("the PRISM-games figures: benchmarks/reference/prism-games-3.2.4.csv")
+    return table(["instance", "states (PRISM)", "symsg", "PRISM engine", "epsilon",
+                  "PRISM-games (status, wall, RSS)", "PRISM value (not certified)",
+                  "symsg engine, mode", "symsg (wall, RSS)", "symsg value or certified interval",
+                  "PRISM / symsg wall"], out)
 
 
 def scaling_table() -> str:
@@ -446,7 +527,8 @@ TABLES = {
     "certified": certified_table,
     "auto-choice": auto_choice_table,
     "scaling-sound": scaling_sound_table,
-    "pickplace-paper": lambda: pickplace_table(PAPER_SIZES, True),
+    "paper-tables": paper_tables_table,
+    "pickplace-paper": lambda: pickplace_table(PAPER_SIZES),
     "pickplace-beyond": pickplace_beyond_table,
     "pickplace-lost": lost_table,
     "sound-gap": sound_gap_table,
