@@ -369,3 +369,40 @@ def test_quick_sweep_covers_every_row_of_the_papers_tables():
     assert {f"{n}x8" for n in range(1, 6)} <= quick          # Fig. 3: 8 locations, 1-5 objects
     for p in HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv"):
         assert f"{p['objects']}x{p['locations']}" in quick
+
+
+# ---------------------------------------------------------------- the other runners
+
+SCALING = _load("scaling")
+HYBRID = _load("hybrid")
+
+
+def test_scaling_runner_rows_through_the_harness(tmp_path):
+    """scaling.py's child runs (IR built in Python) on pickplace-lost 2 x 5: the state
+    count is the reference enumerator's, and the two engines' certified intervals meet."""
+    stem = tmp_path / "scaling"            # an absolute stem puts the files under tmp_path
+    SCALING.main(["--sizes", "2x5", "--scenarios", "lost", "--timeout", "120",
+                  "--engines", "explicit-sound,symbolic-sound", "--out", str(stem)])
+    rows = {r["engine"]: r for r in _rows(stem.with_suffix(".csv"))}
+    assert set(rows) == {"explicit-sound", "symbolic-sound"}
+    ref = R.counts(R.pickplace(2, 5, "prob", lost=0.02))
+    for r in rows.values():
+        assert r["status"] == "ok" and int(r["states"]) == ref.states
+        assert float(r["peak_rss_mb"]) > 10 and float(r["load_avg"]) >= 0
+    assert RUN.overlap(rows["explicit-sound"], rows["symbolic-sound"])
+
+
+def test_hybrid_runner_rows_through_the_harness(tmp_path):
+    """hybrid.py on pickplace-lost 2 x 5: hybrid iterates the explicit engine's equations on
+    fewer states, so the plain values are equal; the ratios name both."""
+    out = tmp_path / "hybrid"
+    assert HYBRID.main(["--lost-sizes", "2x5", "--paper-sizes", "", "--timeout", "120",
+                        "--lost-engines", "explicit,hybrid", "--cache", str(tmp_path / "c"),
+                        "--out", str(out)]) == 0
+    rows = {r["engine"]: r for r in _rows(out.with_suffix(".csv"))}
+    assert [rows[e]["status"] for e in ("explicit", "hybrid")] == ["ok", "ok"]
+    assert float(rows["hybrid"]["value"]) == pytest.approx(float(rows["explicit"]["value"]),
+                                                           abs=1e-9)
+    assert int(rows["hybrid"]["maybe_states"]) < int(rows["hybrid"]["states"])
+    ratios = json.loads(out.with_suffix(".json").read_text())["ratios"]
+    assert any("hybrid/explicit" in line for line in ratios)
