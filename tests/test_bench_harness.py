@@ -1,4 +1,4 @@
-"""The benchmark harness (benchmarks/run.py) and its plots, on tiny instances.
+"""The benchmark harness (benchmarks/harness.py, run.py), its plots and the report.
 
 Runs the real harness (``symsg solve --json`` as child processes) on pick-and-place
 2 x 5, both scenarios and both engines, into a temporary results folder, and checks
@@ -21,8 +21,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).parent))
 import reference_models as R  # noqa: E402
@@ -40,6 +38,7 @@ def _load(name: str):
 
 RUN = _load("run")
 PLOT = _load("plot")
+HARNESS = _load("harness")
 
 
 def _rows(path: Path) -> list[dict]:
@@ -113,11 +112,35 @@ def test_harness_resumes_without_rerunning(sweep):
 def test_plots_are_written(sweep):
     pytest.importorskip("matplotlib")
     tmp = sweep[0]
-    written = PLOT.main(["pickplace", "--results-dir", str(tmp / "res")])
-    assert written == 0
-    for suffix in ("time", "memory"):
-        png = tmp / "res" / f"pickplace-{suffix}.png"
-        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert PLOT.main(["pickplace-1to1", "pickplace-prob", "--results-dir", str(tmp / "res")]) == 0
+    for name in ("pickplace-1to1", "pickplace-prob"):
+        for suffix in ("time", "memory"):
+            png = tmp / "res" / f"{name}-{suffix}.png"
+            assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_curves_hold_every_engine_and_the_peers(sweep):
+    """The chart's points are the sweep's rows and the reference files' rows, one line
+    per object count, PRISM-games' stopped runs apart."""
+    res = sweep[0] / "res"
+    ref = ROOT / "benchmarks" / "reference"
+    got = {c.label: c for c in PLOT.curves("pickplace-prob", "time", res, ref)}
+    sweep_rows = [r for r in _rows(res / "pickplace.csv") if r["scenario"] == "prob"]
+    for engine in ("symbolic", "explicit"):
+        mine = {(int(r["objects"]), float(r["states"])): float(r["time_total_s"])
+                for r in sweep_rows if r["engine"] == engine}
+        curve = got[f"symsg {engine}"]         # the sweep ran certified (the default)
+        assert {(o, x): y for o, pts in curve.points.items() for x, y in pts.items()} == mine
+    prism = [r for r in HARNESS.read_csv(ref / "prism-games-3.2.4.csv")
+             if r["family"] == "pickplace" and r["scenario"] == "prob"]
+    peer = got["PRISM-games mtbdd, eps 1e-10"]
+    assert sorted(peer.points[5].items()) == sorted(
+        (float(r["states"]), float(r["wall_s"])) for r in prism if r["status"] == "ok")
+    assert set(peer.stopped) == {float(r["states"]) for r in prism if r["status"] != "ok"}
+    paper = got["paper (PRISM-games, authors' machine)"]
+    assert set(paper.points) == {3}          # Table I: three objects; Table II is 1to1 only
+    memory = {c.label for c in PLOT.curves("pickplace-prob", "memory", res, ref)}
+    assert "paper (PRISM-games, authors' machine)" not in memory
 
 
 # ---------------------------------------------------------------- the PRISM-games peer
@@ -205,12 +228,11 @@ def test_prism_peer_value_is_recorded_and_compared(tmp_path):
 # ---------------------------------------------------------------- pure helpers
 
 def test_solve_output_of_a_resource_limit_keeps_the_partial_bounds():
-    proc = {"returncode": 3, "stdout": "", "wall_s": 2.0, "maxrss_mb": 100.0,
-            "stderr": 'symsg: time limit\nsymsg: partial result: {"lower": 0.25, "upper": 0.75, '
-                      '"iterations": 12}\n'}
-    row = RUN.parse_solve_output(proc)
+    err = ('symsg: time limit\nsymsg: partial result: {"lower": 0.25, "upper": 0.75, '
+           '"iterations": 12}\n')
+    row = RUN.parse_solve_output(HARNESS.Child(3, "", err, 2.0, 100.0))
     assert (row["status"], row["lower"], row["upper"], row["iterations"]) == ("limit", 0.25, 0.75, 12)
-    killed = RUN.parse_solve_output(dict(proc, returncode=None, stderr=""))
+    killed = RUN.parse_solve_output(HARNESS.Child(None, "", "", 2.0, 100.0))
     assert killed["status"] == "timeout"
 
 
@@ -228,32 +250,6 @@ def test_tasks_of_each_family():
     assert [t.objective for t in RUN.family_tasks("pickplace", "rmax")] == ["rmax"]
 
 
-def test_quick_sizes_include_the_papers():
-    quick = set(RUN.QUICK["pickplace"])
-    assert {"3x7", "3x11", "5x8", "5x9"} <= quick
-    assert {f"{n}x8" for n in range(1, 6)} <= quick
-
-
-points = st.lists(st.tuples(st.integers(1, 12), st.floats(0.01, 100)), min_size=1, max_size=8,
-                  unique_by=lambda p: p[0])
-
-
-@settings(max_examples=200, deadline=None)
-@given(points, points)
-def test_crossover_matches_its_definition(a, b):
-    a, b = sorted(a), sorted(b)
-    x = PLOT.crossover(a, b)
-    da, db = dict(a), dict(b)
-    common = sorted(set(da) & set(db))
-    faster_from = [c for i, c in enumerate(common) if all(da[d] < db[d] for d in common[i:])]
-    if not faster_from or faster_from[0] == common[0]:
-        assert x is None
-    else:
-        assert x == faster_from[0]
-        before = common[common.index(x) - 1]
-        assert da[before] >= db[before]
-
-
 def test_sound_rows_agree_when_their_intervals_meet():
     def row(engine, lo, hi, mode="sound"):
         return {"status": "ok", "instance": "i", "task": "pmax", "mode": mode, "engine": engine,
@@ -267,3 +263,146 @@ def test_sound_rows_agree_when_their_intervals_meet():
     plain = [row("symbolic", 0.5, 0.5, "plain"), row("explicit", 0.5 + 2e-6, 0.5 + 2e-6, "plain")]
     RUN.mark_agreement(plain)
     assert plain[0]["engines_agree"] is False
+
+
+# ---------------------------------------------------------------- the shared child runner
+
+def _python(code: str) -> list[str]:
+    return [sys.executable, "-c", code]
+
+
+def test_child_is_killed_at_the_timeout():
+    child = HARNESS.run_child(_python("import time; time.sleep(30)"), timeout=0.5)
+    assert child.killed and child.returncode is None
+    assert 0.5 <= child.wall_s < 10
+
+
+def test_child_output_exit_code_and_peak_memory():
+    # the child holds 200 MiB, so wait4's peak RSS must be at least that much
+    code = ("import sys, json; b = bytearray(200 * 2**20); b[::4096] = b'x' * len(b[::4096]); "
+            "print('noise'); print(json.dumps({'states': 7})); sys.exit(3)")
+    child = HARNESS.run_child(_python(code), timeout=60)
+    assert child.returncode == 3 and not child.killed
+    assert HARNESS.last_json(child.stdout) == {"states": 7}
+    assert child.maxrss_mb >= 200
+
+
+def test_child_address_space_limit_is_enforced():
+    code = "b = bytearray(2 * 2**30)"        # 2 GiB under a 1 GiB address space
+    child = HARNESS.run_child(_python(code), timeout=60, memory=1 << 30)
+    assert child.returncode == 1 and "MemoryError" in child.stderr
+    free = HARNESS.run_child(_python("b = bytearray(2**20)"), timeout=60, memory=1 << 30)
+    assert free.returncode == 0
+
+
+def test_results_files_round_trip(tmp_path):
+    rows = [{"a": 1, "b": {"x": 2}, "extra": "left out"}, {"a": "", "b": [1, 2]}]
+    path = HARNESS.write_csv(tmp_path / "r.csv", ["a", "b"], rows)
+    path.write_text("# a note above the header\n" + path.read_text())
+    back = HARNESS.read_csv(path)
+    assert back == [{"a": "1", "b": '{"x": 2}'}, {"a": "", "b": "[1, 2]"}]
+    assert not (tmp_path / "r.csv.tmp").exists()
+    assert HARNESS.read_csv(tmp_path / "absent.csv") == []
+
+
+def test_sizes_and_last_lines():
+    assert [HARNESS.parse_size(t) for t in ("8G", "1.5g", "512M", "64K", "100")] == \
+        [8 << 30, 3 << 29, 512 << 20, 64 << 10, 100]
+    assert HARNESS.last_json("x\n[1, 2]\n") is None and HARNESS.last_json("") is None
+    assert HARNESS.last_line("a\n\nb  \n\n") == "b"
+
+
+# ---------------------------------------------------------------- the reproduction report
+
+REPORT = ROOT / "papers" / "icra2024-stochastic-games"
+
+
+def _make_report():
+    spec = importlib.util.spec_from_file_location("make_report", REPORT / "make_report.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_report_is_what_make_report_writes(tmp_path):
+    """The committed README is make_report.py's output on the committed results: rerunning
+    it changes nothing, and --check says so (exit 0), and notices a stale table (exit 1)."""
+    copy = tmp_path / "README.md"
+    text = (REPORT / "README.md").read_text(encoding="utf-8")
+    copy.write_text(text, encoding="utf-8")
+    mk = _make_report()
+    assert mk.main(["--check", "--readme", str(copy)]) == 0
+    assert mk.main(["--readme", str(copy)]) == 0
+    assert copy.read_text(encoding="utf-8") == text
+    stale = text.replace("| II | 1to1 | 5 | 4 | 148 | = | 387 | = |", "| II | 1to1 | 5 | 4 | 1 | = | 1 | = |")
+    assert stale != text
+    copy.write_text(stale, encoding="utf-8")
+    assert mk.main(["--check", "--readme", str(copy)]) == 1
+
+
+def test_committed_counts_are_the_papers():
+    """docs/semantics.md 5.1 reproduces the paper's games exactly: every row of its Tables I
+    and II has a committed symsg run with the same states and transitions."""
+    paper = HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv")
+    assert len(paper) == 14 and {r["table"] for r in paper} == {"I", "II"}
+    ours = {(r["instance"], r["engine"]): r
+            for r in HARNESS.read_csv(ROOT / "benchmarks" / "results" / "pickplace.csv")
+            if r["status"] == "ok"}
+    for p in paper:
+        name = f"pickplace-{p['scenario']}-{p['objects']}x{p['locations']}"
+        for engine in ("symbolic", "explicit"):
+            r = ours[(name, engine)]
+            assert (int(r["states"]), int(r["transitions"])) == \
+                (int(p["states"]), int(p["transitions"])), (name, engine)
+
+
+def test_paper_rows_match_the_reference_model_where_it_enumerates():
+    """The paper's small rows against the independent enumerator (not symsg's code)."""
+    for p in HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv"):
+        if int(p["states"]) <= 10_000:
+            ref = R.counts(R.pickplace(int(p["objects"]), int(p["locations"]), p["scenario"]))
+            assert (ref.states, ref.transitions) == (int(p["states"]), int(p["transitions"]))
+
+
+def test_quick_sweep_covers_every_row_of_the_papers_tables():
+    quick = set(RUN.QUICK["pickplace"])
+    assert {f"{n}x8" for n in range(1, 6)} <= quick          # Fig. 3: 8 locations, 1-5 objects
+    for p in HARNESS.read_csv(ROOT / "benchmarks" / "reference" / "paper-tables.csv"):
+        assert f"{p['objects']}x{p['locations']}" in quick
+
+
+# ---------------------------------------------------------------- the other runners
+
+SCALING = _load("scaling")
+HYBRID = _load("hybrid")
+
+
+def test_scaling_runner_rows_through_the_harness(tmp_path):
+    """scaling.py's child runs (IR built in Python) on pickplace-lost 2 x 5: the state
+    count is the reference enumerator's, and the two engines' certified intervals meet."""
+    stem = tmp_path / "scaling"            # an absolute stem puts the files under tmp_path
+    SCALING.main(["--sizes", "2x5", "--scenarios", "lost", "--timeout", "120",
+                  "--engines", "explicit-sound,symbolic-sound", "--out", str(stem)])
+    rows = {r["engine"]: r for r in _rows(stem.with_suffix(".csv"))}
+    assert set(rows) == {"explicit-sound", "symbolic-sound"}
+    ref = R.counts(R.pickplace(2, 5, "prob", lost=0.02))
+    for r in rows.values():
+        assert r["status"] == "ok" and int(r["states"]) == ref.states
+        assert float(r["peak_rss_mb"]) > 10 and float(r["load_avg"]) >= 0
+    assert RUN.overlap(rows["explicit-sound"], rows["symbolic-sound"])
+
+
+def test_hybrid_runner_rows_through_the_harness(tmp_path):
+    """hybrid.py on pickplace-lost 2 x 5: hybrid iterates the explicit engine's equations on
+    fewer states, so the plain values are equal; the ratios name both."""
+    out = tmp_path / "hybrid"
+    assert HYBRID.main(["--lost-sizes", "2x5", "--paper-sizes", "", "--timeout", "120",
+                        "--lost-engines", "explicit,hybrid", "--cache", str(tmp_path / "c"),
+                        "--out", str(out)]) == 0
+    rows = {r["engine"]: r for r in _rows(out.with_suffix(".csv"))}
+    assert [rows[e]["status"] for e in ("explicit", "hybrid")] == ["ok", "ok"]
+    assert float(rows["hybrid"]["value"]) == pytest.approx(float(rows["explicit"]["value"]),
+                                                           abs=1e-9)
+    assert int(rows["hybrid"]["maybe_states"]) < int(rows["hybrid"]["states"])
+    ratios = json.loads(out.with_suffix(".json").read_text())["ratios"]
+    assert any("hybrid/explicit" in line for line in ratios)
