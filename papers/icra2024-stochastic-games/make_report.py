@@ -56,6 +56,8 @@ def num(x, digits: int = 3) -> str:
     """Compact numbers: integers with thousands separators, floats to ``digits`` places."""
     if x in (None, ""):
         return "–"
+    if isinstance(x, int) or (isinstance(x, str) and x.isdigit()):
+        return f"{int(x):,}" if int(x) >= 1000 else str(int(x))   # exact above 2**53
     try:
         f = float(x)
     except ValueError:
@@ -307,8 +309,8 @@ def certified_table() -> str:
 def scaling_sound_table() -> str:
     """Symbolic certified (interval iteration) against plain iteration, engine only."""
     rows = read("scaling-sound")
-    cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,4x8,5x8 --scenarios lost "
-           "--engines symbolic,symbolic-sound --out scaling-sound")
+    cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,3x13,4x8,4x10,4x11,5x8,5x9,3x25,"
+           "3x30 --scenarios lost --engines symbolic,symbolic-sound --out scaling-sound")
     if rows is None:
         return missing(cmd)
     idx = by(rows, "instance", "engine")
@@ -319,12 +321,15 @@ def scaling_sound_table() -> str:
         if eng != "symbolic" or not snd or "ok" not in (r.get("status"), snd.get("status")):
             continue
         plain_s, sound_s = float(r["time_total_s"]), float(snd["time_total_s"])
+        plain_c, sound_c = float(r["cpu_s"]), float(snd["cpu_s"])
         out.append([inst, num(r.get("states")), value(r.get("value")),
                     f"[{value(snd.get('lower'))}, {value(snd.get('upper'))}]",
                     f"{num(r.get('iterations'))} / {num(snd.get('iterations'))}",
-                    secs(plain_s), secs(sound_s), f"{sound_s / plain_s:.2f}"])
+                    secs(plain_s), secs(sound_s), f"{sound_s / plain_s:.2f}",
+                    f"{sound_c / plain_c:.2f}"])
     return table(["instance", "states", "plain value", "certified [lower, upper]",
-                  "sweeps plain / sound", "plain (s)", "certified (s)", "ratio"], out)
+                  "sweeps plain / sound", "plain (s)", "certified (s)", "ratio",
+                  "CPU-time ratio"], out)
 
 
 def auto_choice_table() -> str:
@@ -509,6 +514,44 @@ def scaling_lost_table() -> str:
                   "explicit / symbolic time"], out)
 
 
+def _explicit_bytes_per_transition(rows: list[dict]) -> float:
+    """Least-squares slope of the explicit engine's peak RSS against transitions."""
+    pts = [(float(r["transitions"]), float(r["peak_rss_mb"]) * 2**20) for r in rows
+           if r.get("engine") == "explicit" and r.get("status") == "ok"]
+    n = len(pts)
+    mx, my = sum(x for x, _ in pts) / n, sum(y for _, y in pts) / n
+    return sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, _ in pts)
+
+
+def _times(r: float) -> str:
+    return f"{r:,.0f}x" if r >= 10 else f"{r:.2g}x"
+
+
+def memory_table() -> str:
+    """What explicit arrays would need against the symbolic engine's peak RSS, 5+ objects."""
+    lost = (read("scaling-lost") or []) + (read("scaling-lost-large") or [])
+    plain = read("scaling") or []
+    if not lost:
+        return missing("python benchmarks/scaling.py --scenarios lost --engines explicit,symbolic "
+                       "--out scaling-lost")
+    per_t = _explicit_bytes_per_transition(lost)
+    measured = {r["instance"]: r for r in lost if r["engine"] == "explicit" and r["status"] == "ok"}
+    out = []
+    for r in plain + lost:
+        if r.get("engine") != "symbolic" or r.get("status") != "ok" or int(r["objects"]) < 5:
+            continue
+        ex = measured.get(r["instance"])
+        need = float(ex["peak_rss_mb"]) * 2**20 if ex else per_t * float(r["transitions"])
+        have = float(r["peak_rss_mb"]) * 2**20
+        out.append([r["instance"], num(r["states"]), num(r["transitions"]),
+                    f"{need / 2**20:,.0f} MB" + (" (measured)" if ex else ""),
+                    f"{have / 2**20:,.0f} MB", _times(need / have)])
+    return (f"Explicit arrays: {per_t:.0f} bytes per transition (the explicit engine's peak "
+            f"RSS against transitions, least squares over its {len(measured)} runs).\n\n"
+            + table(["instance", "states", "transitions", "explicit arrays would need",
+                     "symbolic peak RSS", "ratio"], out))
+
+
 def hybrid_table() -> str:
     rows = read("hybrid")
     if rows is None:
@@ -539,6 +582,7 @@ TABLES = {
     "scaling": scaling_table,
     "scaling-lost": scaling_lost_table,
     "hybrid": hybrid_table,
+    "memory": memory_table,
 }
 
 MARK = re.compile(r"(<!-- table:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /table:(?P=name) -->)",
