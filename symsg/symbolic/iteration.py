@@ -416,14 +416,14 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
         # the upper bound's sweep and deflation each cost about as much as the lower sweep:
         # it is swept while it moves at least as much as the lower bound, and every
         # UPPER_EVERY-th sweep regardless; deflated at first, then on a schedule whose
-        # spacing doubles while deflating does not lower it at s0, and whenever its sweep
-        # left it where it was at s0 (only deflation can move it then)
+        # spacing doubles while deflating does not lower it at s0, and, while deflating
+        # does, whenever its sweep left it where it was at s0 (only deflation moves it)
         new_upper = upper
         if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0:
             new_upper = down(upper)
             swept = ctx.value_at_initial(new_upper)
             stuck = swept >= up
-            if it < DEFLATE_EVERY or it >= due or stuck:
+            if it < DEFLATE_EVERY or it >= due or (stuck and every == DEFLATE_EVERY):
                 new_upper = deflate(new_lower, new_upper, it)
                 if it >= due:
                     idle = swept - ctx.value_at_initial(new_upper) <= eps / DEFLATE_IDLE
