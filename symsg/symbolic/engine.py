@@ -222,10 +222,8 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
     for sound iteration too (its upper iterate sweeps the same batches from above,
     ``iteration.UpperSweeps``). Strategy checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
     that comes once per chained sweep (the robot waiting while the human dithers)
-    made chained sweeps no faster per sweep than Gauss-Seidel ones at 4x the cost
-    (pickplace-lost 3 x 7 from PDDL: chained 259 sweeps 27 s, Gauss-Seidel 274
-    sweeps 6.6 s, Jacobi 546 steps 7.2 s), and on pickplace prob 3 x 6, Rmin,
-    Gauss-Seidel took 11.3 s where Jacobi took 6.2 s."""
+    makes a chained sweep converge no faster than a Gauss-Seidel one at several
+    times its cost, and a Gauss-Seidel sweep no faster than Jacobi steps."""
     st = stage(ctx, guards, objective, times, stages)
     out = {"maxer": st.maxer, "reacher": st.reacher, "reward": st.reward, "target": st.target,
            "iterations": 0, "certified": True, "sweeps": st.sweeps}
@@ -272,9 +270,8 @@ def strategy_tolerance(reward: bool, epsilon: float) -> float:
 
     Costs: ``max(epsilon, 1e-9)`` (relative), as the explicit engine, so that a proper
     choice tied with a free cycle's (iterated from above) is not lost to rounding.
-    Probabilities: 1e-9. The wider tolerance there let the progress rule pick slower
-    plans (PDDL pickplace-lost 3 x 9: the strategy check took 39.5 s instead of 9.2 s
-    for the same strategy value to 2e-7)."""
+    Probabilities: 1e-9. The wider tolerance there lets the progress rule pick
+    slower plans, whose strategy check takes longer for the same strategy value."""
     return max(epsilon, 1e-9) if reward else 1e-9
 
 

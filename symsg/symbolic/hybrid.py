@@ -56,7 +56,7 @@ from .values import AddValues, dd_evaluate
 log = logging.getLogger(__name__)
 
 CHUNK = 1 << 16                 # maybe states expanded per numpy batch
-BYTES_PER_TRANSITION = 64       # local CSR + iteration temporaries, per transition (measured ~2x)
+BYTES_PER_TRANSITION = 64       # local CSR + iteration temporaries, per transition, with margin
 BYTES_PER_STATE = 200           # codes, vectors, index arrays, per maybe state
 
 

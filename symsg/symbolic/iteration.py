@@ -56,23 +56,18 @@ class Sweeps:
     computed from values ``>= v``): the sweeps converge to the value at
     least as fast as ``v := B(v)``.
 
-    Why: on pickplace-lost the Jacobi iterates ``B^k(v0)`` are "reach within
-    k steps" values, which depend on the whole configuration until k passes
-    the plan length: at 5 objects x 8 locations the value ADD grows from 2.4e3
-    nodes (converged) to 2.9e5 around iteration 40, and those ~80 iterations
-    took 200 of the 238 s. Chained sweeps pass that phase in ~20 sweeps of at
-    most 7.3e4 nodes. Measured at 4 x 8 (epsilon 1e-7, iteration only): Jacobi
-    528 iterations 35.2 s, Gauss-Seidel by player (``"gauss-seidel"``: one
-    batch of all the maximiser's groups) 265 sweeps 30.5 s, chained 61 sweeps
-    18.6 s; switching from chained to Gauss-Seidel sweeps once the ADD was
-    stable regrew it (8e3 -> 2.9e4 nodes: 30 s), so the sweeps stay chained.
-    The error then decays by ~0.775 per sweep (0.95^5: the human's 5% chance
-    of quitting per move); updating the minimiser after every other batch
-    only (5 updates instead of 10 per sweep at 4 x 8) took as many sweeps and
-    no less time (17.2 / 17.9 s against 16.7 / 15.8 s). Not a win everywhere: pickplace-lost
-    3 x 25 took 95 s against 76 s by Jacobi steps (a chained sweep there costs
-    ~5.5 Jacobi steps and the peak is short), pickplace prob 3 x 6 Rmin 13.4 s
-    against 7.0 s; strategy checks use Jacobi steps (``engine.analyse``).
+    Why: the Jacobi iterates ``B^k(v0)`` are "reach within k steps" values,
+    which depend on the whole configuration until k passes the plan length,
+    so on long plans (pickplace-lost) the value ADD grows far beyond its
+    converged size for as many iterations as the plan is long. A chained sweep
+    follows the plan backwards, passes that phase in a few sweeps and keeps
+    the ADD small; Gauss-Seidel by player (``"gauss-seidel"``: one batch of
+    all the maximiser's groups) lies between the two. Sweeps stay chained to
+    the end: switching to Gauss-Seidel once the ADD is stable regrows it.
+    The minimiser is updated after every batch: updating it less often saves
+    no sweeps. Where a chained sweep costs many Jacobi steps and the large
+    phase is short, Jacobi steps win (:data:`MAX_CHAIN_COST`); strategy checks
+    use Jacobi steps (``engine.analyse``).
     """
 
     def __init__(self, ctx: Context, maybe, guards, maxer: int, reward: bool,
@@ -93,9 +88,7 @@ class Sweeps:
             batches_by_shape(self.groups[maxer], lambda it: it[0]))
         flat = [self.groups[maxer]]
         # the connectors also open the sweep, so that moves come before and after every
-        # other batch (pickplace-lost 5 x 8 from PDDL: 46 -> 41 sweeps, 39.9 -> 33.6 s;
-        # its IR replica 53 -> 46 sweeps, 33.7 -> 34.0 s; 4 x 8: 10.5 -> 8.4 s and
-        # 11.1 -> 10.9 s)
+        # other batch: a value that a batch raises reaches the moves in the same sweep
         chain = connectors + interleave(others, connectors) if connectors else others
         if mode == "chained":
             n_min = len(self.groups[1 - maxer])
@@ -134,8 +127,8 @@ class Sweeps:
     def __call__(self, v):
         """One sweep (see the class docstring); with :attr:`grid` set (never for Jacobi
         steps), an approximate one: its result rounded down to multiples of ``2**-grid``,
-        and not below its start (:func:`value_iteration`). Rounding after every batch instead made the ADDs no
-        smaller and iteration slower (pickplace-lost 4 x 7: 11.2 s against 5.8 s)."""
+        and not below its start (:func:`value_iteration`). Rounding once per sweep, not
+        after every batch: per batch, the ADDs are no smaller and the extra operations cost."""
         if self.mode == "jacobi":
             return self.ctx.m.ite(self.maybe, bellman(self.ctx, v, self.guards, self.maxer,
                                                       self.reward, self.delta), v)
@@ -147,9 +140,9 @@ class Sweeps:
 
 SWEEPS = ("chained", "gauss-seidel", "jacobi")
 #: a chained sweep costing more Jacobi steps than this (group evaluations, the
-#: minimiser's counted after every batch) falls back to Gauss-Seidel by player:
-#: pick-and-place 5 x 8 costs 6.6 (12 batches), 10 x 20 12.2; tic-tac-toe 280 (533
-#: batches: a batch per cell), where chained iteration took 66 s instead of 0.9 s
+#: minimiser's counted after every batch) falls back to Gauss-Seidel by player: on
+#: pick-and-place a chained sweep costs a handful of steps, on tic-tac-toe (a batch
+#: per cell) hundreds, and there chaining costs far more than it saves
 MAX_CHAIN_COST = 16
 
 
@@ -185,20 +178,16 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     iterate stays below the least fixpoint, because every update is at most ``B`` of
     values below it, and ascends, because each update keeps the larger of old and new).
     While the values still move by 1e-2, digits at 1e-12 only tell apart states whose
-    values will be equal, and they make the ADD large: on pickplace-lost 5 x 8 (IR) the
-    value ADD peaked at 7.3e4 nodes (converged: 9.2e3) and the solve took 51 s;
-    approximate, the peak is 8.5e3 nodes and the solve 25 s, in as many sweeps (46),
-    the value 4e-7 lower (both iterates are below the value). The grid stays below
-    2**-7 times the last change, so the stopping rule (a change below eps) is decided
-    by the values, not by the rounding. Only value ADDs of at least
+    values will be equal, and they make the ADD large: rounding keeps the peak near
+    the converged size in as many sweeps, and both iterates stay below the value. The
+    grid stays below 2**-7 times the last change, so the stopping rule (a change below
+    eps) is decided by the values, not by the rounding. Only value ADDs of at least
     :data:`ROUND_MIN_NODES` nodes are rounded: on small ones rounding costs more than it
-    saves (PDDL pickplace-lost 4 x 8: iteration 28.1 s rounding every sweep, 24.8 s
-    exact, 21.4 s with the threshold), and the tail of the iteration, where the ADD is
-    near its converged size, stays exact. Rounding is done once per sweep (:class:`Sweeps`),
-    and not for Jacobi steps (strategy checks, sound iteration): there a step is a tenth
-    of a sweep, and rounding every step doubled the time (PDDL pickplace-lost 3 x 11, the
-    strategy check: 27.2 s against 12.3 s, in as many steps; the rounding's intermediate
-    ADDs bring garbage collections, which empty CUDD's cache).
+    saves, and the tail of the iteration, where the ADD is near its converged size,
+    stays exact. Rounding is done once per sweep (:class:`Sweeps`), and not for Jacobi
+    steps (strategy checks, sound iteration): there a step is a fraction of a sweep,
+    and the rounding's intermediate ADDs bring garbage collections, which empty CUDD's
+    cache.
     """
     sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, maybe, guards, maxer,
                                                              reward, sweeps)

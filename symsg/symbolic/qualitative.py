@@ -23,10 +23,9 @@ one at a time to the growing set and the opponent's states are closed
 (:class:`_Closure`) after each batch of groups that added states. Breadth-first iteration
 (one layer per iteration, kept as :func:`attractor_bfs` /
 :func:`almost_sure_bfs` for tests) computes the exact distance layers, whose
-DDs explode on pick-and-place: 7 objects x 11 locations, 1to1, had
-intermediate sets of 2.2e5 nodes for a final attractor of 113 nodes, against
-at most 6.8e3 chained (34.8 s -> 5.5 s CPU); 8 x 12 went from not finishing in
-10 minutes to 17 s end to end. Chaining is the BDD analogue of Gauss-Seidel
+DDs explode on pick-and-place: the intermediate sets are orders of magnitude
+larger than the final attractor, while the chained sets stay close to it.
+Chaining is the BDD analogue of Gauss-Seidel
 iteration and of the chaining heuristic of symbolic reachability (Roig,
 Cortadella, Pastor: "Verification of asynchronous circuits by BDD-based model
 checking of Petri nets", 1995; Ciardo et al.'s saturation is its extreme).
@@ -77,7 +76,7 @@ class _Closure:
     involved stay as small as ``X`` itself. (An incremental version keeping,
     per opponent group, the states where that choice is still bad, updated
     from the difference only, did fewer substitutions, but those "still bad"
-    sets were up to 8x larger than ``X`` on pick-and-place and it was 1.3-2x
+    sets were several times larger than ``X`` on pick-and-place, and it was
     slower.) When no opponent choice can lead to an opponent state (turns
     alternate), one pass is the fixpoint.
     """

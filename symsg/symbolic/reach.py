@@ -49,7 +49,7 @@ def reachable(ctx: Context):
     of the set as it grows is added at once, groups in :func:`_schedule` order,
     until a sweep adds nothing. Every state added is a successor of one already
     in, so the result is the least fixpoint, as breadth-first search
-    (:func:`reachable_bfs`, kept for tests) computes it in 4-7x the time on
+    (:func:`reachable_bfs`, kept for tests) computes it in several times the time on
     pick-and-place, whose frontiers are larger DDs than the reached sets.
     """
     t0 = time.perf_counter()
@@ -114,7 +114,7 @@ def counts(ctx: Context) -> dict:
     """states, choices, transitions, deadlocks (game) and product_states, by path counting.
 
     The sums are exact integers (``arrays.exact_sum``): doubles would round the
-    counts of the larger pick-and-place instances (5.6e16 choices at 10 x 20).
+    counts of the larger pick-and-place instances, which exceed 2**53 choices.
     """
     enc = ctx.enc
     s = ctx.game_reach

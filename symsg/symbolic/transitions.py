@@ -14,8 +14,8 @@ to here"), and groups with disjoint guards and one shape are merged into one
 
 Each outcome is an :class:`Effect`. An effect whose assignments are all
 unconditional is applied backwards as a cofactor (``V(s[x := v]) =
-V|x=v``, no next-state variables, the formulation the prototype found
-1.5-4x faster than T.V') and forwards as ``(exists x. S) * [x = v]``. A
+V|x=v``, no next-state variables, cheaper than the
+product with a transition relation, T.V') and forwards as ``(exists x. S) * [x = v]``. A
 conditional effect gets a relation over the current bits and the primed bits of
 the variables it changes only (the frame of the other variables is implicit).
 
@@ -127,7 +127,7 @@ class Effect:
         dropped. With at most ``limit`` cases, :meth:`pre` then cofactors case by
         case instead of multiplying by the relation and abstracting the primed
         bits: pick-and-place's "the human leaves and drops what it holds" (one
-        case per object) took 14% of value iteration by its relation. Outside
+        case per object) is a large share of value iteration by its relation. Outside
         ``care`` the result is 0 (callers mask by the guard and the reachable
         states); :meth:`post` keeps the relation (reachability runs before).
         """
@@ -399,9 +399,7 @@ def absorb_unchanged(enc: Encoding, game: ir.Game, norm: list, keyed: dict) -> i
     "the human stays" next to "the human moves": as its own group the no-op's
     Q-value is the whole value function, and the maximum over "move to l for l !=
     here" and "stay" depends on where the agent is, whereas over "move to l (here
-    included)" it does not. Pick-and-place-lost 4 x 8 from PDDL: value iteration
-    26-33 s before, 13.4 s after (its IR replica, whose moves include the current
-    location: 11-14 s). Only unconditional assignments count: an outcome with a
+    included)" it does not, and the value ADD's products stay smaller. Only unconditional assignments count: an outcome with a
     conditional assignment to ``x`` keeps the action out for ``x``. Returns how
     many actions were absorbed.
     """
@@ -514,10 +512,8 @@ def split_connectors(batches: list[list]) -> tuple[list[list], list[list]]:
     the same variables: the agent's moves in pick-and-place (move to l, for
     every l). Moves connect the other steps of a plan (move, grasp, move,
     place), so the chained fixpoints apply the connectors after every other
-    batch: one sweep then follows a whole plan instead of one step of it.
-    Measured on pick-and-place, 8 objects x 12 locations (1to1): Prob0 8.1 s ->
-    0.64 s (18 -> 11 sweeps); reachability 3.5 s -> 0.5 s (34 BFS iterations
-    -> 7 sweeps). No connectors (all batches of one width) gives the plain order.
+    batch: one sweep then follows a whole plan instead of one step of it, and
+    the fixpoints (Prob0, reachability) take fewer sweeps. No connectors (all batches of one width) gives the plain order.
     """
     widest = max((len(b) for b in batches), default=0)
     connectors = [b for b in batches if len(b) == widest]
