@@ -5,9 +5,9 @@ choices -> transitions). These helpers expand row ranges and build the
 reverse (predecessor) index without a Python loop per row.
 
 Set operations are sort-based on purpose: numpy 2.x's ``np.unique`` (and
-``union1d``, built on it) hashes integer arrays, which on arrays of 10^6-10^7
-codes with many duplicates measured 50-100x slower than ``np.sort`` plus a
-comparison with the neighbour (6 s against 0.1 s for 5·10^6 int64 values).
+``union1d``, built on it) hashes integer arrays, which on arrays of millions of
+codes with many duplicates is far slower than ``np.sort`` plus a comparison
+with the neighbour.
 """
 
 from __future__ import annotations
