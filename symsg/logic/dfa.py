@@ -32,8 +32,8 @@ log = logging.getLogger(__name__)
 #: a task whose conjuncts' minimal DFAs multiply to more states than this is composed
 #: (one automaton per conjunct) instead of one explicit minimal DFA; at most this, the
 #: explicit DFA is tiny and no larger than the product of the parts. The symbolic engine
-#: gains from composing early: pick-and-place 5 x 9 (1to1) with five F goals solves in
-#: a sixth of the time of the 32-state DFA (its parts' bits sit next to their objects)
+#: gains from composing early: pick-and-place with five F goals solves much faster
+#: composed than with the 32-state DFA (the parts' bits sit next to their objects)
 COMPOSE_ABOVE = 16
 
 Guard = Formula  # propositional: LTrue, LFalse, LAtom, LNot, LAnd, LOr only
