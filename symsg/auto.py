@@ -147,8 +147,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
                              max_iterations=max_iterations, check_strategy=check_strategy)
         # the ADD's growth during the first sweeps is reported but does not decide: chained,
-        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost 5 x 8:
-        # 719, 2,152, 5,497, 8,948, 9,701, 6,584 nodes in the first six sweeps)
+        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost: it
+        # grows several-fold over the first sweeps before it shrinks)
         small = nodes[-1] * COMPRESSION <= num
         cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
         if small and cheap:
