@@ -9,9 +9,9 @@ their SCC, drop states left without choices, repeat until stable.
 
 Interval iteration for games (:mod:`symsg.explicit.iteration`) calls this to
 deflate upper bounds. numpy has no graph algorithms (and scipy is not a
-dependency), and a Tarjan over Python lists costs ~1 µs per edge, so SCCs are
-computed with whole-array passes only, by alternating two steps until no node
-is left:
+dependency), and a Tarjan over Python lists pays the interpreter for every
+edge, so SCCs are computed with whole-array passes only, by alternating two
+steps until no node is left:
 
 * *peeling*: a node without an incoming or without an outgoing edge among the
   remaining nodes is an SCC by itself; removing it may expose more such nodes,
