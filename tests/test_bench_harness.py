@@ -22,23 +22,14 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
-import reference_models as R  # noqa: E402
+import reference_models as R
+from benchmarks import harness as HARNESS
+from benchmarks import hybrid as HYBRID
+from benchmarks import plot as PLOT
+from benchmarks import run as RUN
+from benchmarks import scaling as SCALING
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(f"bench_{name}", ROOT / "benchmarks" / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod   # dataclasses look their module up there
-    spec.loader.exec_module(mod)
-    return mod
-
-
-RUN = _load("run")
-PLOT = _load("plot")
-HARNESS = _load("harness")
 
 
 def _rows(path: Path) -> list[dict]:
@@ -372,10 +363,6 @@ def test_quick_sweep_covers_every_row_of_the_papers_tables():
 
 
 # ---------------------------------------------------------------- the other runners
-
-SCALING = _load("scaling")
-HYBRID = _load("hybrid")
-
 
 def test_scaling_runner_rows_through_the_harness(tmp_path):
     """scaling.py's child runs (IR built in Python) on pickplace-lost 2 x 5: the state

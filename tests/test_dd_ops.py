@@ -7,21 +7,17 @@ Random ADDs over <= 8 variables come from random expression trees
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from test_dd_brute import abstract, assignment, bits, boolean_functions, brute, build, close, functions, to_array
 
 from symsg.dd import Manager
-
-#: per-test settings (a profile would change other modules' tests too)
-DD = settings(max_examples=30, deadline=None)
 
 
 def manager() -> Manager:
     return Manager(cache_slots=1 << 12)
 
 
-@DD
 @given(functions())
 def test_expression_trees_match_brute_force(nt):
     n, t = nt
@@ -29,7 +25,6 @@ def test_expression_trees_match_brute_force(nt):
     assert close(to_array(build(m, t), n), brute(t, n))
 
 
-@DD
 @given(functions(), functions(), st.sampled_from(["+", "-", "*", "/", "max", "min", "gt", "ge", "lt", "le", "eq", "ne"]))
 def test_binary_operations(nt1, nt2, op):
     (n1, t1), (n2, t2) = nt1, nt2
@@ -50,7 +45,6 @@ def test_binary_operations(nt1, nt2, op):
     assert close(to_array(result, n), np.asarray(expected, dtype=float))
 
 
-@DD
 @given(functions(), st.sampled_from([0.0, 0.5, 1.0, -1.0, 0.25, 2.0, 1e-3]))
 def test_operations_with_floats_and_thresholds(nt, c):
     n, t = nt
@@ -66,7 +60,6 @@ def test_operations_with_floats_and_thresholds(nt, c):
         assert close(to_array(got, n), np.asarray(want, dtype=float))
 
 
-@DD
 @given(boolean_functions(), boolean_functions())
 def test_boolean_operators_on_01_adds(nt1, nt2):
     (n1, t1), (n2, t2) = nt1, nt2
@@ -79,7 +72,6 @@ def test_boolean_operators_on_01_adds(nt1, nt2):
         assert close(to_array(got, n), want.astype(float))
 
 
-@DD
 @given(functions(), functions(), functions())
 def test_ite_with_any_condition(ntc, ntg, nth):
     n = max(ntc[0], ntg[0], nth[0])
@@ -114,7 +106,6 @@ def test_extremum_abstraction_returning_a_cofactor_keeps_reference_counts():
         assert 5 not in r.support()
 
 
-@DD
 @given(functions(), st.data())
 def test_abstractions_over_random_subsets(nt, data):
     n, t = nt
@@ -134,7 +125,6 @@ def test_abstractions_over_random_subsets(nt, data):
     assert close(to_array(s.and_abstract(arg), n), abstract(sa, n, vs, np.all).astype(float))
 
 
-@DD
 @given(functions(), functions(), st.data())
 def test_fused_products(nt1, nt2, data):
     n = max(nt1[0], nt2[0])
@@ -148,7 +138,6 @@ def test_fused_products(nt1, nt2, data):
     assert close(to_array(s.and_exists(r, vs), n), want)
 
 
-@DD
 @given(functions(), st.data())
 def test_restrict(nt, data):
     n, t = nt
@@ -161,7 +150,6 @@ def test_restrict(nt, data):
     assert close(to_array(g, n), want)
 
 
-@DD
 @given(functions(), st.data())
 def test_permute_and_round_trip(nt, data):
     n, t = nt
@@ -177,7 +165,6 @@ def test_permute_and_round_trip(nt, data):
     assert g.permute(inverse) == f
 
 
-@DD
 @given(functions(min_vars=2), st.data())
 def test_swap(nt, data):
     n, t = nt
@@ -196,7 +183,6 @@ def test_swap(nt, data):
     assert f.permute({**dict(zip(xs, ys)), **dict(zip(ys, xs))}) == g
 
 
-@DD
 @given(functions(), st.data())
 def test_compose_is_simultaneous_substitution(nt, data):
     n, t = nt
@@ -227,7 +213,6 @@ def node_count_brute(a: np.ndarray, n: int) -> int:
     return count
 
 
-@DD
 @given(functions())
 def test_inspection(nt):
     n, t = nt
@@ -249,7 +234,6 @@ def test_inspection(nt):
         assert f.value == a[0]
 
 
-@DD
 @given(functions(), functions(), st.sampled_from([1e-12, 1e-6, 1e-3, 0.1, 0.5, 1.0, 2.0]))
 def test_equal_sup_norm(nt1, nt2, tol):
     n = max(nt1[0], nt2[0])
@@ -282,7 +266,6 @@ def representative_ok(r: np.ndarray, s: np.ndarray, n: int, actions: list[int]) 
     return True
 
 
-@DD
 @given(boolean_functions(), st.data())
 def test_representative_picks_one_assignment_in_the_set(nt, data):
     n, t = nt
@@ -293,7 +276,6 @@ def test_representative_picks_one_assignment_in_the_set(nt, data):
     assert representative_ok(to_array(r, n), a, n, actions)
 
 
-@DD
 @given(functions(), st.data())
 def test_argmax_and_argmin_representatives(nt, data):
     n, t = nt
@@ -306,7 +288,6 @@ def test_argmax_and_argmin_representatives(nt, data):
     assert representative_ok(to_array(f.argmin_representative(actions), n), best_min, n, actions)
 
 
-@DD
 @given(st.integers(1, 4), st.data())
 def test_variable_groups(nbits, data):
     m = manager()
@@ -342,7 +323,6 @@ def test_dot_export_has_every_node():
     assert text.count("->") == 1 + 2 * (f.node_count() - f.leaf_count())
 
 
-@DD
 @given(functions(), st.integers(-3, 40), st.sampled_from([1.0, 1 / 3, 1e-7, 123.456, -0.7]))
 def test_round_down_is_floor_on_the_binary_grid(nt, k, scale):
     n, t = nt

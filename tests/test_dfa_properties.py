@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 import itertools
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from symsg.logic.dfa import ltlf_to_dfa
@@ -117,11 +117,6 @@ def run(dfa, trace) -> bool:
     return q in dfa.accepting
 
 
-SETTINGS = settings(max_examples=150, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
-
-
-@SETTINGS
 @given(formulas(5), st.lists(traces(), min_size=1, max_size=8))
 def test_dfa_accepts_exactly_the_models(f, ts):
     dfa = ltlf_to_dfa(f)
@@ -131,7 +126,6 @@ def test_dfa_accepts_exactly_the_models(f, ts):
         assert run(dfa, t) == expected
 
 
-@SETTINGS
 @given(formulas(4, ("a", "b", "c")))
 def test_dfa_is_complete_deterministic_and_minimal(f):
     dfa = ltlf_to_dfa(f)
@@ -169,7 +163,6 @@ def test_dfa_is_complete_deterministic_and_minimal(f):
                 assert (p, q) in distinct, f"states {p} and {q} are equivalent in {to_text(f)}"
 
 
-@SETTINGS
 @given(formulas(5), st.lists(traces(), min_size=1, max_size=8))
 def test_simplify_and_nnf_preserve_semantics(f, ts):
     s, n = simplify(f), nnf(f)
@@ -178,7 +171,6 @@ def test_simplify_and_nnf_preserve_semantics(f, ts):
         assert holds(n, t) == holds(f, t), (to_text(f), to_text(n), t)
 
 
-@SETTINGS
 @given(formulas(5))
 def test_simplify_is_idempotent_and_round_trips(f):
     s = simplify(f)
@@ -186,7 +178,6 @@ def test_simplify_is_idempotent_and_round_trips(f):
     assert parse_ltlf(to_text(s)) == s
 
 
-@SETTINGS
 @given(formulas(3))
 def test_dfa_guards_reparse(f):
     dfa = ltlf_to_dfa(f)
@@ -207,7 +198,6 @@ def _implication_pairs():
     return st.one_of(st.tuples(sub, sub), built)
 
 
-@SETTINGS
 @given(_implication_pairs(), st.lists(traces(("a", "b", "c")), min_size=1, max_size=6))
 def test_syntactic_implication_is_sound(pair, ts):
     f, g = pair

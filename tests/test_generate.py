@@ -15,7 +15,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -118,7 +118,6 @@ def _parse(files: dict[str, str], tmp_path: Path):
     return d, p, specs
 
 
-@settings(max_examples=15, deadline=None)
 @given(n=st.integers(1, 4), locs=st.integers(4, 9), scenario=st.sampled_from(["1to1", "prob"]),
        lost=st.sampled_from([None, "0.02", "1/8"]))
 def test_generated_pickplace_parses_and_grounds(n, locs, scenario, lost, tmp_path_factory):

@@ -3,7 +3,7 @@
 from fractions import Fraction
 from itertools import product
 
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, strategies as st
 
 from symsg.errors import SemanticError
 from symsg.model.effects import expand_effect
@@ -56,7 +56,6 @@ def successor_dist(pairs):
     return {k: v for k, v in out.items() if v > 0}
 
 
-@settings(max_examples=150, deadline=None)
 @given(effects, st.booleans())
 def test_expansion_and_assignment_order_match_the_tree(effect, grouped):
     try:

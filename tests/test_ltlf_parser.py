@@ -7,7 +7,7 @@ import pathlib
 import re
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from symsg.errors import ParseError, SemanticError, SymsgError
@@ -165,7 +165,6 @@ def any_formula(depth):
                   st.lists(sub, min_size=2, max_size=4)))
 
 
-@settings(max_examples=300, deadline=None)
 @given(any_formula(5))
 def test_printer_round_trip(f):
     s = simplify(f)

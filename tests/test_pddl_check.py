@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_check import check_domain, check_problem
@@ -23,7 +23,6 @@ def _action(effect: str = "(r)", pre: str = "(r)", agent: str = "robot", params:
 
 # ---------------------------------------------------------------- typing vs brute force
 
-@settings(max_examples=60, deadline=None)
 @given(st.lists(st.integers(0, 10), min_size=1, max_size=6), st.data())
 def test_object_types_in_init_match_a_brute_force_subtype_relation(parents, data):
     # type t{i} has parent t{parents[i]} if that index is smaller (a forest), else object

@@ -12,7 +12,7 @@ from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_format import format_domain, format_number, format_problem
@@ -85,7 +85,6 @@ problems = st.builds(
 )
 
 
-@settings(max_examples=60, deadline=None)
 @given(domains)
 def test_domain_round_trip(domain):
     text = format_domain(domain)
@@ -96,7 +95,6 @@ def test_domain_round_trip(domain):
     assert all(t.parents == ("object",) for t in back.types if t.implicit)
 
 
-@settings(max_examples=60, deadline=None)
 @given(problems)
 def test_problem_round_trip(problem):
     text = format_problem(problem)

@@ -8,7 +8,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from symsg.errors import SymsgError
 from symsg.frontend import pddl_ast as A
@@ -152,7 +152,6 @@ def test_shipped_examples_parse_and_check(domain, problem):
     check_problem(d, p)
 
 
-@settings(max_examples=80, deadline=None)
 @given(st.data())
 def test_mutated_files_fail_only_with_symsg_errors(data):
     """Random edits of a real file either parse or raise a positioned SymsgError, never

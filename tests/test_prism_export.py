@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 
 from symsg import explicit
 from symsg.io.prism import PROPERTIES, export_prism, identifier
@@ -31,7 +31,6 @@ def test_identifiers_are_prism_identifiers():
     assert identifier("2nd") == "_2nd"
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(ir_games(max_vars=2))
 def test_export_counts_and_distributions(tmp_path_factory, game):
     out = tmp_path_factory.mktemp("prism")

@@ -7,19 +7,12 @@ equal exactly (in every variable order), values to 1e-6.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests"))
+import reference_models as ref
+from benchmarks.scaling import pickplace_game
 
-import reference_models as ref  # noqa: E402
-from scaling import pickplace_game  # noqa: E402
-
-from symsg.symbolic import ORDERS, model_stats, solve  # noqa: E402
+from symsg.symbolic import ORDERS, model_stats, solve
 
 
 @pytest.mark.parametrize("order", ORDERS)
