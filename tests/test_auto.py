@@ -16,18 +16,16 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 import symsg
 from symsg import auto, explicit
-from games import ir_games
+from games import close, ir_games
 
 ROOT = Path(__file__).resolve().parent.parent
 OBJECTIVES = ("pmax", "pmin", "rmin", "rmax")
 COUNTS = ("states", "choices", "transitions", "deadlocks", "product_states")
-SETTINGS = dict(max_examples=20, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 #: path name -> module attributes that force it
 PATHS = {
@@ -39,12 +37,6 @@ PATHS = {
     "hybrid": {"COMPRESSION": 1e12, "PROBE_ITERATIONS": 2, "EXPLICIT_STATES": 0},
     "memory": {"MEMORY_SHARE": 0.0, "EXPLICIT_STATES": 0},
 }
-
-
-def close(a: float, b: float, tol: float = 1e-6) -> bool:
-    if math.isinf(a) or math.isinf(b):
-        return a == b
-    return abs(a - b) <= tol * max(1.0, abs(b))   # relative above 1 (test_hybrid.close)
 
 
 def _ir(name: str, spec: str = "spec.ltlf"):
@@ -138,7 +130,6 @@ def test_hybrid_choice_reports_measurements():
     assert close(res.stats["strategy_value"], res.value, 1e-5)
 
 
-@settings(**SETTINGS)
 @given(ir_games(), st.sampled_from(OBJECTIVES), st.sampled_from(sorted(PATHS)), st.booleans())
 def test_random_games_auto_equals_explicit(game, objective, path, sound):
     ref = explicit.solve(game, objective, epsilon=1e-9)

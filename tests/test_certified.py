@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 import symsg
@@ -66,16 +66,14 @@ def _assert_agree(answers: dict, exact=None) -> None:
             assert lo <= up2 + _slack(up2) and lo2 <= up + _slack(up), (name, other, answers)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
-@given(ir_games(max_vars=2, max_domain=3, max_actions=6, max_q=3, min_cost=0),
+@given(ir_games(max_vars=2, max_domain=3, max_actions=6, max_q=3, costs=st.integers(0, 3)),
        st.sampled_from(OBJECTIVES))
 def test_every_engine_certifies_the_exact_value(game, objective):
     answers = _certified_answers(game, objective)
     _assert_agree(answers, exact_value(naive_product(game), objective))
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
-@given(ir_games(max_vars=3, max_domain=5, max_actions=12, max_q=4, min_cost=0),
+@given(ir_games(max_vars=3, max_domain=5, max_actions=12, max_q=4, costs=st.integers(0, 3)),
        st.sampled_from(OBJECTIVES))
 def test_certified_intervals_overlap_on_larger_games(game, objective):
     _assert_agree(_certified_answers(game, objective))

@@ -4,16 +4,18 @@ The composition must accept exactly what the whole task's minimal DFA accepts
 (checked against the independent LTLf semantics of test_dfa_properties), and
 a game whose automaton is composed must have the same values, counts and
 product as the same game with the explicit product automaton, in both
-engines (checked against test_symbolic's brute force).
+engines (checked against the fixpoint oracle of tests/games.py).
 """
 
 from __future__ import annotations
 
 import itertools
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
+from games import close, naive_product, values, wide_games
+from test_dfa_properties import formulas, holds, traces
 from symsg.explicit import solve as explicit_solve
 from symsg.logic.dfa import ltlf_to_dfa, task_automata
 from symsg.logic.ltlf_ast import LAnd
@@ -21,14 +23,6 @@ from symsg.logic.printer import to_text
 from symsg.model import ir
 from symsg.symbolic import ORDERS, model_stats, solve
 
-try:
-    from test_dfa_properties import formulas, holds, traces
-    from test_symbolic import brute, close, games, values
-except ImportError:  # tests/ imported as a package
-    from tests.test_dfa_properties import formulas, holds, traces
-    from tests.test_symbolic import brute, close, games, values
-
-SETTINGS = dict(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 ATOMS = ("a", "b", "c")
 
 
@@ -40,7 +34,6 @@ def _letters(atoms):
 SHORT = [list(t) for n in (1, 2, 3) for t in itertools.product(_letters(ATOMS), repeat=n)]
 
 
-@settings(**SETTINGS)
 @given(st.lists(formulas(3, ATOMS), min_size=2, max_size=3),
        st.lists(traces(ATOMS, 7), min_size=1, max_size=10))
 def test_composition_accepts_what_the_minimal_dfa_accepts(conjuncts, ts):
@@ -71,7 +64,7 @@ def ltlf_atom_goal(i):
 @st.composite
 def composed_games(draw):
     """A random game whose task is its automaton composed with F (v == c) and a 3-state part."""
-    game = draw(games())
+    game = draw(wide_games())
     var = draw(st.integers(1, len(game.variables) - 1))
     lit = ir.Eq(var, draw(st.integers(0, game.variables[var].size - 1)))
     other = ir.Eq(draw(st.integers(1, len(game.variables) - 1)), 0)
@@ -88,13 +81,13 @@ def composed_games(draw):
             ir.Game(game.variables, game.initial, game.turn_var, game.actions, product))
 
 
-@settings(**SETTINGS)
 @given(composed_games(), st.sampled_from(["pmax", "pmin", "rmin"]), st.sampled_from(ORDERS))
 def test_composed_task_solves_as_the_product_automaton(pair, objective, order):
     composed, product = pair
-    counts, prod, p0 = brute(product)
-    assert brute(composed)[0] == counts                 # step() of the parts = the product's
-    expected = values(product, prod, objective)[p0]
+    prod = naive_product(product)
+    counts = prod.counts
+    assert naive_product(composed).counts == counts     # step() of the parts = the product's
+    expected = values(prod, objective)[prod.initial]
     stats = model_stats(composed, order=order)
     assert {k: stats[k] for k in counts} == counts
     res = solve(composed, objective, epsilon=1e-9, order=order, check_strategy=True)

@@ -6,22 +6,19 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import assume, given
 
 from symsg import explicit
 from symsg.errors import TimeLimit
 from symsg.explicit.qualitative import GraphIndex, prob0, prob1
 from symsg.model import ir
 
-from games import (HUMAN, ROBOT, chain_value, count_strategies, exact_value, explicit_game,
-                   ir_games, naive_product)
-
-FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+from games import (HUMAN, ROBOT, almost_sure, attractor, chain_value, count_strategies,
+                   exact_value, explicit_game, ir_games, naive_product)
 
 
 # ---------------------------------------------------------------- counts
 
-@FAST
 @given(ir_games(max_vars=3))
 def test_counts_equal_naive_bfs(game):
     naive = naive_product(game)
@@ -31,7 +28,6 @@ def test_counts_equal_naive_bfs(game):
     assert stats["product_states"] == len(naive.pstates)
 
 
-@FAST
 @given(ir_games(max_vars=2))
 def test_product_transitions_match_naive(game):
     naive = naive_product(game)
@@ -57,34 +53,7 @@ def test_product_transitions_match_naive(game):
 
 # ---------------------------------------------------------------- qualitative
 
-def _naive_attractor(naive, e_player, stay=None):
-    """Positive attractor by the textbook definition, over Python dicts."""
-    x = set(naive.target)
-    changed = True
-    while changed:
-        changed = False
-        for p in naive.pstates:
-            if p in x or (stay is not None and p not in stay):
-                continue
-            ok = [any(p2 in x for p2 in d) and (stay is None or all(p2 in stay for p2 in d))
-                  for _, d, _ in naive.moves[p]]
-            if (any(ok) if naive.owner[p] == e_player else all(ok)):
-                x.add(p)
-                changed = True
-    return x
-
-
-def _naive_almost_sure(naive, e_player):
-    y = set(naive.pstates)
-    while True:
-        x = _naive_attractor(naive, e_player, stay=y)
-        if x == y:
-            return y
-        y = x
-
-
-@FAST
-@given(ir_games(max_vars=2), )
+@given(ir_games(max_vars=2))
 def test_prob0_prob1_equal_graph_definitions(game):
     naive = naive_product(game)
     product = explicit.build(game)
@@ -92,8 +61,8 @@ def test_prob0_prob1_equal_graph_definitions(game):
     for e in (ROBOT, HUMAN):
         no = prob0(ix, product.target, e)
         yes, _ = prob1(ix, product.target, e)
-        want_pos = _naive_attractor(naive, e)
-        want_yes = _naive_almost_sure(naive, e)
+        want_pos = attractor(naive, e)
+        want_yes = almost_sure(naive, e)
         for p in naive.pstates:
             i = product.index_of(*p)
             assert bool(no[i]) == (p not in want_pos)
@@ -109,8 +78,6 @@ def _close(a, b, tol):
 
 
 @pytest.mark.parametrize("objective", ["pmax", "pmin", "rmin", "rmax"])
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                  HealthCheck.filter_too_much])
 @given(game=ir_games(max_vars=2, max_actions=5))
 def test_values_bounds_and_strategies_equal_exact(objective, game):
     naive = naive_product(game)

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from symsg import explicit
@@ -18,8 +18,6 @@ from symsg.explicit.qualitative import GraphIndex, attractor, prob1
 
 from games import (HUMAN, ROBOT, chain_value, count_strategies, exact_value, explicit_game,
                    ir_games, naive_product)
-
-FAST = settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 # ---------------------------------------------------------------- SCCs and MECs
@@ -42,7 +40,6 @@ def _graphs(draw, max_nodes=14):
     return n, edges, nodes
 
 
-@FAST
 @given(_graphs())
 def test_scc_equals_mutual_reachability(graph):
     n, edges, nodes = graph
@@ -97,7 +94,6 @@ def _brute_mecs(n, moves, ok):
     return {e for e in ecs if not any(e < f for f in ecs)}
 
 
-@FAST
 @given(_choice_graphs())
 def test_end_components_equal_brute_force(graph):
     n, moves, ok = graph
@@ -114,7 +110,6 @@ def test_end_components_equal_brute_force(graph):
     assert {frozenset(v) for v in got.values()} == _brute_mecs(n, moves, ok)
 
 
-@FAST
 @given(st.lists(st.integers(-50, 50), max_size=60), st.lists(st.integers(-50, 50), max_size=60))
 def test_sort_based_set_operations_equal_numpy(a, b):
     a, b = np.array(a, dtype=np.int64), np.array(b, dtype=np.int64)
@@ -126,7 +121,6 @@ def test_sort_based_set_operations_equal_numpy(a, b):
 
 # ---------------------------------------------------------------- Prob1 reuse
 
-@FAST
 @given(ir_games(max_vars=2))
 def test_prob1_reusing_the_positive_attractor_is_the_same(game):
     product = explicit.build(game)
@@ -139,7 +133,6 @@ def test_prob1_reusing_the_positive_attractor_is_the_same(game):
 
 # ---------------------------------------------------------------- strategy listing
 
-@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(ir_games(max_vars=3))
 def test_items_agree_with_action_lookup(game):
     res = explicit.solve(game, "pmax")
@@ -233,8 +226,6 @@ def _games_with_free_actions(draw):
 
 
 @pytest.mark.parametrize("objective", ["rmin", "rmax"])
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                  HealthCheck.filter_too_much])
 @given(game=_games_with_free_actions())
 def test_costs_with_free_actions_equal_exact(objective, game):
     naive = naive_product(game)

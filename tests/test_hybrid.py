@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 import symsg
@@ -28,7 +28,7 @@ from symsg.dd import Manager, arrays
 from symsg.errors import InputError
 from symsg.model import ir
 from symsg.symbolic import hybrid
-from games import exact_value, ir_games, naive_product
+from games import close, exact_value, ir_games, naive_product
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = [("arch", "spec.ltlf"), ("deadlock", "spec.ltlf"), ("pickplace", "spec.ltlf"),
@@ -36,18 +36,6 @@ EXAMPLES = [("arch", "spec.ltlf"), ("deadlock", "spec.ltlf"), ("pickplace", "spe
             ("tictactoe", "spec-humanwin.ltlf")]
 OBJECTIVES = ("pmax", "pmin", "rmin", "rmax")
 COUNTS = ("states", "choices", "transitions", "deadlocks", "product_states")
-SETTINGS = dict(max_examples=25, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-
-
-def close(a: float, b: float, tol: float = 1e-6) -> bool:
-    """Within ``tol``, relative above 1: expected costs of 50 and more with a contraction
-    of 0.94 per step are within 1e-6 absolute only by chance under the plain stopping
-    rule (epsilon 1e-9 relative; a random rmin game with value 52: hybrid 1.1e-6 below,
-    explicit 2.5e-8)."""
-    if math.isinf(a) or math.isinf(b):
-        return a == b
-    return abs(a - b) <= tol * max(1.0, abs(b))
 
 
 # ---------------------------------------------------------------- DD -> arrays
@@ -75,7 +63,6 @@ def _build(m: Manager, n: int, table):
     return f
 
 
-@settings(max_examples=80, deadline=None)
 @given(random_adds())
 def test_minterms_and_evaluate_equal_brute_force(spec):
     n, table, perm = spec
@@ -93,7 +80,6 @@ def test_minterms_and_evaluate_equal_brute_force(spec):
     assert got.tolist() == [f.eval({i: (k >> i) & 1 for i in range(n)}) for k in range(1 << n)]
 
 
-@settings(max_examples=60, deadline=None)
 @given(random_adds(), st.integers(0, 3))
 def test_exact_sum_equals_brute_force(spec, extra):
     n, table, perm = spec
@@ -209,7 +195,6 @@ def test_tictactoe_hybrid_equals_symbolic_iterated():
 
 # ---------------------------------------------------------------- random games
 
-@settings(**SETTINGS)
 @given(ir_games(), st.sampled_from(OBJECTIVES))
 def test_random_games_hybrid_equals_explicit_and_symbolic(game, objective):
     ref = explicit.solve(game, objective, epsilon=1e-9)
@@ -223,7 +208,6 @@ def test_random_games_hybrid_equals_explicit_and_symbolic(game, objective):
         assert close(res.stats["strategy_value"], ref.value, 1e-5)
 
 
-@settings(**SETTINGS)
 @given(ir_games(max_vars=2, max_domain=3, max_actions=4, max_q=2), st.sampled_from(OBJECTIVES))
 def test_random_games_sound_bounds_contain_exact_value(game, objective):
     prod = naive_product(game)
@@ -256,7 +240,6 @@ def test_strategy_items_cover_live_states():
         assert res.strategy.action(s, q) == name
 
 
-@settings(**SETTINGS)
 @given(ir_games(), st.sampled_from(("rmin", "rmax")), st.data())
 def test_random_games_with_free_actions_equal_explicit(game, objective, data):
     """Zero-cost actions (possible zero-cost end components): the same answer as explicit."""

@@ -12,23 +12,17 @@ and the choices the chained fixpoints record must form an attractor
 from __future__ import annotations
 
 import random
-import sys
-from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests"))
+from benchmarks.scaling import pickplace_game
+from games import wide_games
 
-from scaling import pickplace_game  # noqa: E402
-from test_symbolic import SETTINGS, games  # noqa: E402
-
-from symsg.dd import Manager  # noqa: E402
-from symsg.symbolic import ORDERS, engine, qualitative, reach, strategy  # noqa: E402
-from symsg.symbolic.context import Context  # noqa: E402
+from symsg.dd import Manager
+from symsg.symbolic import ORDERS, engine, qualitative, reach, strategy
+from symsg.symbolic.context import Context
 
 
 def _random_guards(ctx, seed: int):
@@ -72,8 +66,7 @@ def _check(ctx, guards):
         assert qualitative.attractor_bfs(ctx, fixed, player, target)[0] == a
 
 
-@settings(**SETTINGS)
-@given(games(), st.sampled_from(ORDERS), st.integers(0, 10**6))
+@given(wide_games(), st.sampled_from(ORDERS), st.integers(0, 10**6))
 def test_chained_equals_breadth_first_on_random_games(game, order, seed):
     ctx, _ = engine.build(game, order=order)
     _check(ctx, ctx.guards)
@@ -93,8 +86,7 @@ def _reach_both(game, order="object-major"):
     return chained, bfs
 
 
-@settings(**SETTINGS)
-@given(games(), st.sampled_from(ORDERS))
+@given(wide_games(), st.sampled_from(ORDERS))
 def test_chained_reachability_equals_breadth_first_on_random_games(game, order):
     chained, bfs = _reach_both(game, order)
     assert chained == bfs

@@ -13,23 +13,17 @@ from __future__ import annotations
 
 import dataclasses
 import random
-import sys
-from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests"))
+from benchmarks.scaling import pickplace_game
+from games import wide_games
 
-from scaling import pickplace_game  # noqa: E402
-from test_symbolic import SETTINGS, games  # noqa: E402
-
-from symsg.model import ir  # noqa: E402
-from symsg.symbolic import engine, qualitative, reach  # noqa: E402
-from symsg.symbolic.transitions import build_groups  # noqa: E402
+from symsg.model import ir
+from symsg.symbolic import engine, qualitative, reach
+from symsg.symbolic.transitions import build_groups
 
 
 def _summary(game, merge: bool, sound: bool = False) -> dict:
@@ -62,8 +56,7 @@ def _same(a: dict, b: dict) -> None:
         assert a[k] == pytest.approx(b[k], abs=tol), k
 
 
-@settings(**{**SETTINGS, "max_examples": 40})
-@given(games())
+@given(wide_games())
 def test_merging_changes_nothing_on_random_games(game):
     merged, plain = _summary(game, True), _summary(game, False)
     assert merged["groups"] <= plain["groups"]
@@ -76,7 +69,7 @@ def games_with_a_noop(draw):
     variable ``x``: "set_c" (``a`` with ``x := c`` in every outcome, enabled where ``x !=
     c``) for every value c, and "stay" (``a`` without its assignments to ``x``), which
     absorb_unchanged moves into the "set_c" groups."""
-    game = draw(games())
+    game = draw(wide_games())
     candidates = [v for v in range(len(game.variables))
                   if v != game.turn_var and game.variables[v].size > 1]
     if not game.actions or not candidates:
@@ -94,7 +87,6 @@ def games_with_a_noop(draw):
     return game, len(game.actions) - len(extra)
 
 
-@settings(**{**SETTINGS, "max_examples": 30})
 @given(games_with_a_noop())
 def test_absorbing_noops_changes_nothing_on_random_games(case):
     game, stay = case

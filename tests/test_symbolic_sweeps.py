@@ -8,22 +8,15 @@ sweeps converge to the value the explicit engine computes.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests"))
+from benchmarks.scaling import pickplace_game
+from games import wide_games
 
-from scaling import pickplace_game  # noqa: E402
-from test_symbolic import SETTINGS, games  # noqa: E402
-
-from symsg import explicit  # noqa: E402
-from symsg.symbolic import engine, iteration, qualitative, qvalues  # noqa: E402
+from symsg import explicit
+from symsg.symbolic import engine, iteration, qualitative, qvalues
 
 MODES = ("chained", "gauss-seidel")
 
@@ -43,8 +36,7 @@ def _le(ctx, a, b, tol=1e-9):
     return (a.gt(b + tol) & ctx.reach) == ctx.enc.zero
 
 
-@settings(**{**SETTINGS, "max_examples": 40})
-@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES))
+@given(wide_games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES))
 def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, objective, mode):
     ctx, maxer, maybe, v0 = _stage(game, objective)
     _, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
@@ -63,8 +55,7 @@ def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, o
         v = new
 
 
-@settings(**{**SETTINGS, "max_examples": 40})
-@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)),
+@given(wide_games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)),
        st.booleans())
 def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximate):
     ctx, maxer, maybe, v0 = _stage(game, objective)
@@ -175,8 +166,7 @@ def _check_classes(ctx, v, reward, delta):
             assert (ctx.m.ite(finite, 0.0, got.ne(ref)) & ctx.reach) == ctx.enc.zero
 
 
-@settings(**{**SETTINGS, "max_examples": 60})
-@given(games(), st.booleans(), st.integers(0, 4), st.sampled_from([0.0, 0.25]))
+@given(wide_games(), st.booleans(), st.integers(0, 4), st.sampled_from([0.0, 0.25]))
 def test_affine_classes_give_the_per_group_extremum(game, reward, steps, delta):
     ctx, _ = engine.build(game)
     v = ctx.m.ite(ctx.reach & ctx.accepting, 1.0, 0.0)
@@ -202,8 +192,7 @@ def test_the_humans_quitting_makes_one_class_on_pickplace_lost():
     _check_classes(ctx, v, False, 0.0)
 
 
-@settings(**{**SETTINGS, "max_examples": 40})
-@given(games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)))
+@given(wide_games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES + ("jacobi",)))
 def test_upper_sweeps_descend_and_stay_above_the_value(game, objective, mode):
     """From the trivial bound 1, sweeps from above never pass below the explicit
     engine's certified lower bound at any reachable state, and never ascend."""
