@@ -12,18 +12,10 @@ from symsg.logic.ltlf_ast import eval_prop
 from symsg.logic.spec import parse_spec, read_spec
 from symsg.model.build import build_game
 from symsg.model.ir import evaluate
+from symsg.model.semantics import apply_outcome
 
 ROOT = Path(__file__).parent.parent
 DATA = Path(__file__).parent / "data" / "model"
-
-
-def apply(assigns, state):
-    new, done = list(state), set()
-    for a in assigns:
-        if a.var not in done and evaluate(a.cond, state):
-            new[a.var] = a.value
-            done.add(a.var)
-    return tuple(new)
 
 
 def true_atoms(game, state):
@@ -81,7 +73,7 @@ def test_automaton_agrees_with_the_dfa_on_random_plays(folder, spec_text):
                 break
             act = rng.choice(acts)
             o = rng.choices(act.outcomes, weights=[o.prob for o in act.outcomes])[0]
-            state = apply(o.assigns, state)
+            state = apply_outcome(o.assigns, state)
             q = game.automaton.step(q, state)
             trace.append(letter(spec, true_atoms(game, state), statics))
             assert (q in game.automaton.accepting) == dfa.accepts(trace)
@@ -173,7 +165,7 @@ def reachable_stats(game):
             transitions += 1
             continue
         for a in acts:
-            succ = {apply(o.assigns, s) for o in a.outcomes}
+            succ = {apply_outcome(o.assigns, s) for o in a.outcomes}
             choices += 1
             transitions += len(succ)
             for t in succ:

@@ -13,6 +13,7 @@ import itertools
 from fractions import Fraction
 
 from symsg.frontend import pddl_ast as A
+from symsg.model import semantics
 from symsg.model.ir import evaluate
 
 
@@ -138,21 +139,9 @@ class Interp:
 
 # ---------------------------------------------------------------- the IR side (ir.evaluate + rule)
 
-def ir_apply(assigns, state):
-    new, done = list(state), set()
-    for a in assigns:
-        if a.var not in done and evaluate(a.cond, state):
-            new[a.var] = a.value
-            done.add(a.var)
-    return tuple(new)
-
-
 def ir_successors(action, state):
-    out = {}
-    for o in action.outcomes:
-        nxt = ir_apply(o.assigns, state)
-        out[nxt] = out.get(nxt, 0.0) + o.prob
-    return out
+    """{successor: probability} of ``action`` (the IR's reference semantics)."""
+    return {s: p for p, s in semantics.successors(action, state)}
 
 
 def ir_atoms(game, state, constants):

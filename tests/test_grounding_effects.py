@@ -10,7 +10,7 @@ from symsg.model.effects import expand_effect
 from symsg.model.encoding import make_encoding
 from symsg.model.ground import GAdd, GAnd, GDel, GProb, GWhen, PAtom, PNot, holds
 from symsg.model.invariants import MutexGroup
-from symsg.model.ir import evaluate
+from symsg.model.semantics import apply_outcome
 
 ATOMS = ("(a)", "(b)", "(c)")
 
@@ -75,11 +75,7 @@ def test_expansion_and_assignment_order_match_the_tree(effect, grouped):
         state = enc.initial(s)
         got = []
         for o in outcomes:
-            new, done = list(state), set()
-            for asg in enc.assigns(o.literals):
-                if asg.var not in done and evaluate(asg.cond, state):
-                    new[asg.var] = asg.value
-                    done.add(asg.var)
+            new = apply_outcome(enc.assigns(o.literals), state)
             atoms = frozenset(v.atoms[x] for v, x in zip(enc.variables, new) if v.atoms[x])
             got.append((o.prob, atoms))
         assert successor_dist(got) == ref

@@ -8,27 +8,16 @@ import pytest
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_ast import Turns
 from symsg.frontend.pddl_parser import parse_domain, read_domain, read_problem
+from symsg.model import semantics
 from symsg.model.build import build_game
 from symsg.model.ir import HUMAN, ROBOT, evaluate
 
 DATA = Path(__file__).parent / "data" / "model"
 
 
-def apply(assigns, state):
-    new, done = list(state), set()
-    for a in assigns:
-        if a.var not in done and evaluate(a.cond, state):
-            new[a.var] = a.value
-            done.add(a.var)
-    return tuple(new)
-
-
 def successors(action, state):
-    out = {}
-    for o in action.outcomes:
-        s = apply(o.assigns, state)
-        out[s] = out.get(s, 0.0) + o.prob
-    return out
+    """{successor: probability} of ``action`` in ``state`` (the reference semantics)."""
+    return {s: p for p, s in semantics.successors(action, state)}
 
 
 def tick(turns=None, domain=None):
