@@ -8,7 +8,6 @@ can resolve; bad parameters are refused with exit code 2.
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from fractions import Fraction
@@ -18,19 +17,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from benchmarks import generate as GEN
+from symsg.frontend.pddl_parser import read_domain, read_problem
+from symsg.logic.spec import read_spec
+from symsg.model.build import build_game
+
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "benchmarks" / "generate.py"
 EXAMPLES = ROOT / "examples"
 
-
-def _load():
-    spec = importlib.util.spec_from_file_location("symsg_generate", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-GEN = _load()
 
 #: shipped example folder -> the generator call that must reproduce it
 SHIPPED = {
@@ -109,12 +104,10 @@ def test_goalcleaned_is_false_when_some_object_has_no_goal():
 
 
 def _parse(files: dict[str, str], tmp_path: Path):
-    parser = pytest.importorskip("symsg.frontend.pddl_parser")
-    spec = pytest.importorskip("symsg.logic.spec")
     GEN.write(files, tmp_path)
-    d = parser.read_domain(str(tmp_path / "domain.pddl"))
-    p = parser.read_problem(str(tmp_path / "problem.pddl"))
-    specs = [spec.read_spec(str(path)) for path in sorted(tmp_path.glob("*.ltlf"))]
+    d = read_domain(str(tmp_path / "domain.pddl"))
+    p = read_problem(str(tmp_path / "problem.pddl"))
+    specs = [read_spec(str(path)) for path in sorted(tmp_path.glob("*.ltlf"))]
     return d, p, specs
 
 
@@ -126,8 +119,7 @@ def test_generated_pickplace_parses_and_grounds(n, locs, scenario, lost, tmp_pat
     d, p, specs = _parse(GEN.pickplace(n, locs, scenario, lost), tmp_path_factory.mktemp("pp"))
     assert d.name == p.domain_name
     assert len(p.objects) == 2 + n + (locs - 3)
-    build = pytest.importorskip("symsg.model.build")
-    game = build.build_game(d, p, specs[0])
+    game = build_game(d, p, specs[0])
     # one finite-domain variable per agent and per object, plus the turn
     assert len(game.variables) == 1 + 2 + n
     assert game.automaton.num_states >= 2 or (n + 3 > locs)

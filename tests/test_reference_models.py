@@ -14,35 +14,23 @@ Python enumerators written from the prose of docs/semantics.md 5 and 6):
 * the explicit engine's ``model_stats`` counts and its values (Pmax 0 / 1 for
   pick-and-place, the tic-tac-toe centre move, the arch value) agree with the
   reference models' own value iteration.
-
-Every layer skips while the module it needs is not there yet.
 """
 
 from __future__ import annotations
 
 import functools
-import importlib.util
-import sys
 from collections import deque
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
-import reference_models as R  # noqa: E402
-
-ROOT = Path(__file__).resolve().parent.parent
-EXAMPLES = ROOT / "examples"
-
-
-def _generator():
-    spec = importlib.util.spec_from_file_location("symsg_generate", ROOT / "benchmarks" / "generate.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-GEN = _generator()
+import reference_models as R
+from benchmarks import generate as GEN
+from symsg import explicit
+from symsg.frontend.pddl_parser import read_domain, read_problem
+from symsg.logic.spec import read_spec
+from symsg.model import semantics as sem
+from symsg.model.build import build_game
 
 
 # ---------------------------------------------------------------- the reference models alone
@@ -96,23 +84,12 @@ def test_tictactoe_reference_centre_is_the_best_first_move():
 
 # ---------------------------------------------------------------- pipeline helpers
 
-def _pipeline():
-    parser = pytest.importorskip("symsg.frontend.pddl_parser")
-    build = pytest.importorskip("symsg.model.build")
-    spec = pytest.importorskip("symsg.logic.spec")
-    return parser, build, spec
-
-
-def _game_from_files(folder: Path, spec_name: str = "spec.ltlf"):
-    parser, build, spec = _pipeline()
-    domain = parser.read_domain(str(folder / "domain.pddl"))
-    problem = parser.read_problem(str(folder / "problem.pddl"))
-    return build.build_game(domain, problem, spec.read_spec(str(folder / spec_name)))
-
-
 def _game(files: dict[str, str], tmp_path: Path, spec_name: str = "spec.ltlf"):
+    """The IR game of generated files, through the pipeline (parse, check, ground)."""
     GEN.write(files, tmp_path)
-    return _game_from_files(tmp_path, spec_name)
+    return build_game(read_domain(str(tmp_path / "domain.pddl")),
+                      read_problem(str(tmp_path / "problem.pddl")),
+                      read_spec(str(tmp_path / spec_name)))
 
 
 def _atoms(game, state) -> frozenset[str]:
@@ -142,8 +119,6 @@ def assert_isomorphic(game, model: R.Model, relevant=lambda atom: True) -> R.Cou
     ``relevant``); each state's choices must have the same multiset of
     successor distributions.
     """
-    sem = pytest.importorskip("symsg.model.semantics")
-
     def ikey(s):
         turn, atoms = _ir_key(game, s)
         return turn, tuple(sorted(a for a in atoms if relevant(a)))
@@ -193,18 +168,12 @@ def assert_isomorphic(game, model: R.Model, relevant=lambda atom: True) -> R.Cou
 
 
 def _stats(game) -> R.Counts:
-    explicit = pytest.importorskip("symsg.explicit")
-    if not hasattr(explicit, "model_stats"):
-        pytest.skip("symsg.explicit.model_stats is not there yet")
     st = explicit.model_stats(game)
     return R.Counts(st["states"], st["choices"], st["transitions"], st["deadlocks"])
 
 
 def _solve(game, objective: str):
     """The explicit engine's answer, with sound bounds to 1e-8 for probabilities."""
-    explicit = pytest.importorskip("symsg.explicit")
-    if not hasattr(explicit, "solve"):
-        pytest.skip("symsg.explicit.solve is not there yet")
     if objective in ("pmax", "pmin"):
         return explicit.solve(game, objective, sound=True, epsilon=1e-8)
     return explicit.solve(game, objective)
@@ -284,29 +253,29 @@ def _dl_relevant(atom: str) -> bool:
     return atom.startswith("(agent-at ") or atom.startswith("(at ")
 
 
-def test_deadlock_pipeline_is_the_reference_game():
-    game = _game_from_files(EXAMPLES / "deadlock")
+def test_deadlock_pipeline_is_the_reference_game(examples):
+    game = examples.game("deadlock")
     assert assert_isomorphic(game, R.deadlock(), _dl_relevant) == R.Counts(1700, 7740, 11460, 0)
 
 
-def test_deadlock_engine_counts():
-    game = _game_from_files(EXAMPLES / "deadlock")
+def test_deadlock_engine_counts(examples):
+    game = examples.game("deadlock")
     assert _stats(game) == R.Counts(1700, 7740, 11460, 0)
 
 
-def test_deadlock_costs_and_objective():
-    game = _game_from_files(EXAMPLES / "deadlock")
+def test_deadlock_costs_and_objective(examples):
+    game = examples.game("deadlock")
     assert game.default_objective == "rmin"
     assert {a.cost for a in game.actions} == {1.0}
 
 
-def test_deadlock_values():
+def test_deadlock_values(examples):
     ex = R.explore(R.deadlock())
     goal = lambda s: {"goalterm", "goalcleaned"} <= ex.model.labels(s)  # noqa: E731
     pmax = R.reach_values(ex, goal)[0]
     assert 0.99 < pmax < 1          # the robot cannot force the task almost surely ...
     assert not R.almost_sure_region(ex, goal)[0]   # ... so Rmin is infinite (PRISM)
-    game = _game_from_files(EXAMPLES / "deadlock")
+    game = examples.game("deadlock")
     assert_value(_solve(game, "pmax"), pmax)
     assert _solve(game, "rmin").value == float("inf")
 
@@ -326,19 +295,19 @@ def test_deadlock_rmin_is_finite_once_the_human_has_stopped(tmp_path):
 
 # ---------------------------------------------------------------- tic-tac-toe (5.3)
 
-def test_tictactoe_pipeline_is_the_reference_game():
-    game = _game_from_files(EXAMPLES / "tictactoe")
+def test_tictactoe_pipeline_is_the_reference_game(examples):
+    game = examples.game("tictactoe")
     got = assert_isomorphic(game, R.tictactoe(), lambda a: a.startswith("(mark "))
     assert got == R.Counts(5478, 17125, 33549, 958)
 
 
-def test_tictactoe_engine_counts():
-    game = _game_from_files(EXAMPLES / "tictactoe")
+def test_tictactoe_engine_counts(examples):
+    game = examples.game("tictactoe")
     assert _stats(game) == R.Counts(5478, 17125, 33549, 958)
 
 
-def test_tictactoe_robot_opens_in_the_centre():
-    game = _game_from_files(EXAMPLES / "tictactoe")
+def test_tictactoe_robot_opens_in_the_centre(examples):
+    game = examples.game("tictactoe")
     result = _solve(game, "pmax")
     assert_value(result, _ttt_values("RobotWin", True)[1][0])
     s0 = tuple(game.initial)
@@ -349,8 +318,8 @@ def test_tictactoe_robot_opens_in_the_centre():
     assert action.split()[2] == "c22", action
 
 
-def test_tictactoe_pmin_humanwin(tmp_path):
-    game = _game_from_files(EXAMPLES / "tictactoe", "spec-humanwin.ltlf")
+def test_tictactoe_pmin_humanwin(examples):
+    game = examples.game("tictactoe", "spec-humanwin.ltlf")
     ex, v = _ttt_values("HumanWin", False)
     first = {a: sum(p * v[ex.index[t]] for t, p in d.items()) for a, d in ex.choices[0]}
     assert min(first, key=first.get) == "mark 4"          # the paper: centre under Pmin too
@@ -379,13 +348,13 @@ def _arch_value() -> float:
                           and not {"support1", "support2"} <= lab(s))[0]
 
 
-def test_arch_pipeline_is_the_reference_game():
-    game = _game_from_files(EXAMPLES / "arch")
+def test_arch_pipeline_is_the_reference_game(examples):
+    game = examples.game("arch")
     assert assert_isomorphic(game, _arch_model()) == R.counts(R.arch())
 
 
-def test_arch_value_strictly_between_zero_and_one():
+def test_arch_value_strictly_between_zero_and_one(examples):
     value = _arch_value()
     assert 0 < value < 1
-    game = _game_from_files(EXAMPLES / "arch")
+    game = examples.game("arch")
     assert_value(_solve(game, "pmax"), value)
