@@ -24,20 +24,6 @@ def symsg(*args, input=None, timeout=300, cwd=NEUTRAL):
                           text=True, input=input, timeout=timeout, cwd=cwd)
 
 
-def pipeline_ready() -> bool:
-    try:
-        import symsg.explicit  # noqa: F401
-        import symsg.frontend.pddl_parser  # noqa: F401
-        import symsg.logic.dfa  # noqa: F401
-        import symsg.model.build  # noqa: F401
-    except ImportError:
-        return False
-    return (EX / "arch" / "problem.pddl").is_file()
-
-
-needs_pipeline = pytest.mark.skipif(not pipeline_ready(), reason="pipeline not complete yet")
-
-
 def test_no_arguments_is_a_usage_error():
     r = symsg()
     assert r.returncode == 2
@@ -91,7 +77,6 @@ SOLVE_FIELDS = {"value", "lower", "upper", "objective", "engine", "states", "cho
                 "transitions", "product_states", "iterations", "time_s"}
 
 
-@needs_pipeline
 @pytest.mark.parametrize("engine", ["explicit", "symbolic"])
 def test_solve_json_has_the_documented_fields(engine):
     r = symsg("solve", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf", "--engine", engine,
@@ -104,7 +89,6 @@ def test_solve_json_has_the_documented_fields(engine):
     assert data["engine"] == engine and data["objective"] == "pmax"
 
 
-@needs_pipeline
 def test_engines_agree_through_the_cli():
     vals = {}
     for engine in ("explicit", "symbolic"):
@@ -117,7 +101,6 @@ def test_engines_agree_through_the_cli():
     assert abs(vals["explicit"]["value"] - vals["symbolic"]["value"]) <= 1e-6
 
 
-@needs_pipeline
 def test_info_json_fields_and_demo():
     r = symsg("info", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf", "--json")
     assert r.returncode == 0, r.stderr
@@ -128,7 +111,6 @@ def test_info_json_fields_and_demo():
     assert 0.0 <= json.loads(r.stdout)["value"] <= 1.0
 
 
-@needs_pipeline
 def test_dfa_json_fields():
     r = symsg("dfa", EX / "arch" / "spec.ltlf", "--json")
     assert r.returncode == 0, r.stderr
@@ -137,7 +119,6 @@ def test_dfa_json_fields():
     assert all({"from", "to", "guard"} <= t.keys() for t in d["transitions"])
 
 
-@needs_pipeline
 def test_strategy_file_and_simulation_agree_with_the_value(tmp_path):
     strat = tmp_path / "s.json"
     r = symsg("solve", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf", "--engine",
@@ -151,7 +132,6 @@ def test_strategy_file_and_simulation_agree_with_the_value(tmp_path):
     assert lo - 0.02 <= value <= hi + 0.02
 
 
-@needs_pipeline
 def test_interactive_simulation_through_a_pipe(tmp_path):
     strat = tmp_path / "s.json"
     r = symsg("solve", EX / "arch" / "problem.pddl", EX / "arch" / "spec.ltlf", "--engine",
@@ -165,7 +145,6 @@ def test_interactive_simulation_through_a_pipe(tmp_path):
     assert "Legal actions" in r.stdout and "not one of the numbers" in r.stdout
 
 
-@needs_pipeline
 def test_bad_input_never_shows_a_traceback(tmp_path):
     bad = tmp_path / "problem.pddl"
     bad.write_text("(define (problem p) (:domain nowhere) (:objects a b) (:init) (:goal (and))")
@@ -174,7 +153,6 @@ def test_bad_input_never_shows_a_traceback(tmp_path):
     assert f"{bad}:1:" in r.stderr
 
 
-@needs_pipeline
 def test_objective_that_contradicts_the_metric_is_an_input_error():
     r = symsg("solve", EX / "deadlock" / "problem.pddl", EX / "deadlock" / "spec.ltlf",
               "--objective", "rmax", "--engine", "explicit")
@@ -186,7 +164,6 @@ def test_objective_that_contradicts_the_metric_is_an_input_error():
     assert r.returncode == 2 and "needs action costs" in r.stderr
 
 
-@needs_pipeline
 def test_interactive_simulation_through_a_pseudo_terminal(tmp_path):
     import pty
     import select
@@ -225,7 +202,6 @@ def test_interactive_simulation_through_a_pseudo_terminal(tmp_path):
     assert "outcome:" in text
 
 
-@needs_pipeline
 @pytest.mark.slow      # ~50 s: tic-tac-toe's full JSON listing; test_strategy_files covers dd
 def test_dd_strategy_file_gives_the_same_choices_as_the_json_listing(tmp_path):
     from symsg.api import load
@@ -248,7 +224,6 @@ def test_dd_strategy_file_gives_the_same_choices_as_the_json_listing(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
-@needs_pipeline
 def test_timeout_exits_3_with_the_current_bounds(tmp_path):
     gen = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "generate.py"), "pickplace",
                           "--objects", "3", "--locations", "9", "--scenario", "prob", "--lost", "0.02",
@@ -266,7 +241,6 @@ def test_timeout_exits_3_with_the_current_bounds(tmp_path):
     assert 0.0 < data["lower"] < 1.0          # a real bound from the iteration, not a placeholder
 
 
-@needs_pipeline
 # symbolic: the manager starts at ~10 MiB; this solve peaks just under 20 MiB
 @pytest.mark.parametrize("engine,limit", [("symbolic", "12M"), ("explicit", "1M")])
 def test_memory_limit_exits_3_with_a_message(tmp_path, engine, limit):
@@ -280,7 +254,6 @@ def test_memory_limit_exits_3_with_a_message(tmp_path, engine, limit):
     assert "memory limit" in r.stderr and "Traceback" not in r.stderr
 
 
-@needs_pipeline
 def test_progress_is_shown_on_a_terminal_and_not_on_a_pipe(tmp_path):
     import pty
     import select
@@ -320,7 +293,6 @@ def shipped_examples():
     return out
 
 
-@needs_pipeline
 @pytest.mark.parametrize("name,spec", shipped_examples())
 def test_every_subcommand_on_every_shipped_example(tmp_path, name, spec):
     d = EX / name

@@ -142,7 +142,13 @@ def _example_pairs():
     return out
 
 
-@pytest.mark.parametrize("domain,problem", _example_pairs() or [pytest.param(None, None, marks=pytest.mark.skip("no examples yet"))])
+def test_every_shipped_example_is_checked():
+    # an empty parameter list would make the next test a silent skip
+    folders = {p.parent for p in (ROOT / "examples").glob("*/problem*.pddl")}
+    assert folders and {problem.parent for _, problem in _example_pairs()} == folders
+
+
+@pytest.mark.parametrize("domain,problem", _example_pairs())
 def test_shipped_examples_parse_and_check(domain, problem):
     d = read_domain(str(domain))
     p = read_problem(str(problem))
