@@ -8,6 +8,8 @@ from hypothesis import given, strategies as st
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_check import check_domain, check_problem
 from symsg.frontend.pddl_parser import parse_domain, parse_problem
+from symsg.model.build import build_game
+from symsg.model.ir import HUMAN, ROBOT
 
 HEAD = "(define (domain d) (:requirements :adl :probabilistic-effects :action-costs)"
 
@@ -51,9 +53,21 @@ def test_object_types_in_init_match_a_brute_force_subtype_relation(parents, data
 
 # ---------------------------------------------------------------- agents
 
-def test_agent_subtypes_are_players():
-    text = _domain(_action(agent="arm"), types="robot human block - object arm - robot")
-    check_domain(parse_domain(text))
+@pytest.mark.parametrize("parent,player", [("robot", ROBOT), ("human", HUMAN)])
+def test_agent_subtypes_are_players(parent, player):
+    text = _domain(_action(agent="arm"), types=f"robot human block - object arm - {parent}")
+    domain = parse_domain(text)
+    assert check_domain(domain) == []
+    problem = parse_problem("(define (problem x) (:domain d) (:objects a1 - arm b1 - block) "
+                            "(:init (r)) (:goal (p b1)))")
+    game = build_game(domain, problem, None)
+    assert [(a.name, a.player) for a in game.actions] == [("a a1 b1", player)]
+
+
+def test_agent_of_neither_player_is_an_error():
+    text = _domain(_action(agent="arm"), types="robot human block - object arm - block")
+    with pytest.raises(SemanticError, match="neither robot nor human"):
+        parse_domain(text)
 
 
 def test_agent_of_both_players_is_an_error():
