@@ -10,7 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from symsg import auto, explicit, symbolic
@@ -31,8 +31,7 @@ def _contains(bounds, x) -> bool:
     return lo - _slack(lo) <= x <= up + _slack(up)
 
 
-@settings(max_examples=30, deadline=None, suppress_health_check=list(HealthCheck))
-@given(ir_games(max_vars=2, max_domain=3, max_actions=5, max_q=3, min_cost=0),
+@given(ir_games(max_vars=2, max_domain=3, max_actions=5, max_q=3, costs=st.integers(0, 3)),
        st.sampled_from(OBJECTIVES))
 def test_state_bounds_contain_the_exact_value_of_every_state(game, objective):
     prod = naive_product(game)
