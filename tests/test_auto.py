@@ -19,7 +19,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import symsg
 from symsg import auto, explicit
 from games import close, ir_games
 
@@ -39,11 +38,6 @@ PATHS = {
 }
 
 
-def _ir(name: str, spec: str = "spec.ltlf"):
-    d = ROOT / "examples" / name
-    return symsg.load(d / "problem.pddl", d / spec).build("auto").ir
-
-
 def _solve(path: str, game, objective: str, **kw):
     with pytest.MonkeyPatch.context() as mp:
         for k, v in PATHS[path].items():
@@ -52,8 +46,8 @@ def _solve(path: str, game, objective: str, **kw):
 
 
 @pytest.mark.parametrize("name", ["pickplace", "pickplace-prob"])
-def test_decided_examples_stay_symbolic(name):
-    game = _ir(name)
+def test_decided_examples_stay_symbolic(name, examples):
+    game = examples.game(name)
     res = _solve("probe", game, "pmax")
     ref = explicit.solve(game, "pmax")
     assert res.engine == "auto(symbolic)"
@@ -67,8 +61,8 @@ def test_decided_examples_stay_symbolic(name):
                                          ("hybrid", "auto(hybrid)"),
                                          ("memory", "auto(symbolic)")])
 @pytest.mark.parametrize("sound", [False, True])
-def test_forced_paths_on_deadlock_example(path, engine, sound):
-    game = _ir("deadlock")
+def test_forced_paths_on_deadlock_example(path, engine, sound, examples):
+    game = examples.game("deadlock")
     res = _solve(path, game, "pmax", sound=sound)
     ref = explicit.solve(game, "pmax")
     assert res.engine == engine
@@ -86,8 +80,8 @@ def test_forced_paths_on_deadlock_example(path, engine, sound):
 
 
 @pytest.mark.parametrize("name", ["deadlock", "tictactoe"])
-def test_small_models_go_explicit_by_their_domains(name):
-    game = _ir(name)
+def test_small_models_go_explicit_by_their_domains(name, examples):
+    game = examples.game(name)
     res = auto.solve(game, "pmax", sound=True)
     ref = explicit.solve(game, "pmax", sound=True)
     assert res.engine == "auto(explicit)"
@@ -95,9 +89,9 @@ def test_small_models_go_explicit_by_their_domains(name):
     assert res.certified and res.lower <= ref.upper and ref.lower <= res.upper
 
 
-def test_small_reachable_product_goes_explicit():
+def test_small_reachable_product_goes_explicit(examples):
     """deadlock: 3,600 product states by its domains, 1,700 reachable."""
-    game = _ir("deadlock")
+    game = examples.game("deadlock")
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(auto, "EXPLICIT_STATES", 2000)
         res = auto.solve(game, "pmax")
@@ -107,8 +101,8 @@ def test_small_reachable_product_goes_explicit():
         {k: v for k, v in explicit.solve(game, "pmax").stats.items() if k in COUNTS}
 
 
-def test_probe_convergence_finishes_symbolically():
-    game = _ir("arch")                       # pmax converges in 7 iterations
+def test_probe_convergence_finishes_symbolically(examples):
+    game = examples.game("arch")             # pmax converges in 7 iterations
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(auto, "COMPRESSION", 1e-12)   # keep probing however large the ADD
         mp.setattr(auto, "PROBE_MIN_S", 1e6)
@@ -120,8 +114,8 @@ def test_probe_convergence_finishes_symbolically():
     assert close(res.value, ref.value)
 
 
-def test_hybrid_choice_reports_measurements():
-    game = _ir("deadlock")
+def test_hybrid_choice_reports_measurements(examples):
+    game = examples.game("deadlock")
     res = _solve("hybrid", game, "pmax", check_strategy=True)
     choice = res.stats["engine_choice"]
     assert choice["maybe_states"] == res.stats["maybe_states"] > 0
@@ -145,7 +139,7 @@ def test_random_games_auto_equals_explicit(game, objective, path, sound):
         assert res.lower - 1e-9 <= exact.upper and exact.lower <= res.upper + 1e-9
 
 
-def test_cli_json_reports_engine_choice():
+def test_cli_json_reports_engine_choice(examples):
     d = ROOT / "examples" / "deadlock"
     out = subprocess.run([sys.executable, "-m", "symsg", "solve", str(d / "problem.pddl"),
                           str(d / "spec.ltlf"), "--engine", "auto", "--objective", "pmax",
@@ -154,5 +148,5 @@ def test_cli_json_reports_engine_choice():
     data = json.loads(out.stdout)
     assert data["engine"].startswith("auto(")
     assert data["engine_choice"]["iterate"] in ("symbolic", "hybrid", "explicit")
-    ref = explicit.solve(_ir("deadlock"), "pmax")
+    ref = explicit.solve(examples.game("deadlock"), "pmax")
     assert close(data["value"], ref.value)

@@ -15,14 +15,12 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import symsg
 from symsg import explicit, symbolic
 from symsg.dd import Manager, arrays
 from symsg.errors import InputError
@@ -30,7 +28,6 @@ from symsg.model import ir
 from symsg.symbolic import hybrid
 from games import close, exact_value, ir_games, naive_product
 
-ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = [("arch", "spec.ltlf"), ("deadlock", "spec.ltlf"), ("pickplace", "spec.ltlf"),
             ("pickplace-prob", "spec.ltlf"), ("tictactoe", "spec.ltlf"),
             ("tictactoe", "spec-humanwin.ltlf")]
@@ -137,11 +134,6 @@ def check_strategy_attains(game: ir.Game, res, objective: str, expected: float) 
 
 # ---------------------------------------------------------------- shipped examples
 
-def _load(name: str, spec: str):
-    d = ROOT / "examples" / name
-    return symsg.load(d / "problem.pddl", d / spec)
-
-
 def _cases():
     for (name, spec), obj in itertools.product(EXAMPLES, OBJECTIVES):
         slow = name == "tictactoe" and (obj != "pmax" or spec != "spec.ltlf")
@@ -150,8 +142,8 @@ def _cases():
 
 
 @pytest.mark.parametrize("name,spec,objective", list(_cases()))
-def test_examples_hybrid_equals_explicit(name, spec, objective):
-    problem = _load(name, spec)
+def test_examples_hybrid_equals_explicit(name, spec, objective, examples):
+    problem = examples.problem(name, spec)
     game = problem.build("hybrid")
     try:
         res = game.solve(objective)
@@ -172,8 +164,8 @@ def test_examples_hybrid_equals_explicit(name, spec, objective):
                                                     marks=[pytest.mark.slow] if n == "tictactoe"
                                                     else [])
                                        for n, s in EXAMPLES])
-def test_examples_hybrid_equals_symbolic(name, spec):
-    game = _load(name, spec).build("hybrid").ir
+def test_examples_hybrid_equals_symbolic(name, spec, examples):
+    game = examples.game(name, spec)
     obj = game.default_objective or "pmax"
     res = hybrid.solve(game, obj, check_strategy=True)
     ref = symbolic.solve(game, obj, check_strategy=False)
@@ -184,9 +176,9 @@ def test_examples_hybrid_equals_symbolic(name, spec):
 
 
 @pytest.mark.slow
-def test_tictactoe_hybrid_equals_symbolic_iterated():
+def test_tictactoe_hybrid_equals_symbolic_iterated(examples):
     """pmin on tic-tac-toe: values strictly inside (0, 1), both players' choices matter."""
-    game = _load("tictactoe", "spec.ltlf").build("hybrid").ir
+    game = examples.game("tictactoe")
     res = hybrid.solve(game, "pmin")
     ref = symbolic.solve(game, "pmin", check_strategy=False)
     assert res.iterations > 0 and 0.0 < res.value < 1.0
@@ -225,9 +217,9 @@ def test_random_games_sound_bounds_contain_exact_value(game, objective):
         assert res.upper - res.lower <= 1e-6 * scale + 1e-12
 
 
-def test_strategy_items_cover_live_states():
+def test_strategy_items_cover_live_states(examples):
     """items() lists each live product state of the player once, with the action() answer."""
-    game = _load("arch", "spec.ltlf").build("hybrid").ir
+    game = examples.game("arch")
     res = hybrid.solve(game, "pmax")
     product = explicit.build(game)
     live = {(product.game_graph.state(int(product.state[i])), int(product.q[i]))
