@@ -7,7 +7,7 @@ import pytest
 
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_ast import Turns
-from symsg.frontend.pddl_parser import parse_domain, read_domain, read_problem
+from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.model import semantics
 from symsg.model.build import build_game
 from symsg.model.ir import HUMAN, ROBOT, evaluate
