@@ -15,10 +15,11 @@ many draws (``data_too_large``); and tests that enumerate strategies keep only
 the games small enough to enumerate (``filter_too_much``). A test keeps a
 ``@settings`` of its own only when it needs one, and says why.
 
-Imports: pytest puts the checkout's root and ``tests/`` on ``sys.path``
+Imports: pytest puts ``tests/`` and ``benchmarks/`` on ``sys.path``
 (``pythonpath`` in pyproject.toml), so tests import the helper modules
 (``games``, ``reference_models``) and the benchmark scripts they check
-(``benchmarks.generate``, ``benchmarks.scaling``) by name.
+(``generate``, ``scaling``, ``run``, ``plot``) by name. Never the root: symsg
+is imported as installed, with its package data (``symsg.examples``).
 """
 
 from __future__ import annotations

@@ -22,12 +22,12 @@ from pathlib import Path
 
 import pytest
 
+import harness as HARNESS
+import hybrid as HYBRID
+import plot as PLOT
 import reference_models as R
-from benchmarks import harness as HARNESS
-from benchmarks import hybrid as HYBRID
-from benchmarks import plot as PLOT
-from benchmarks import run as RUN
-from benchmarks import scaling as SCALING
+import run as RUN
+import scaling as SCALING
 
 ROOT = Path(__file__).resolve().parent.parent
 

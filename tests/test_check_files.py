@@ -5,21 +5,15 @@ problem without a domain)."""
 from __future__ import annotations
 
 import csv
-import importlib.util
 import shutil
 from pathlib import Path
 
 import pytest
 
+import check_files
+
 ROOT = Path(__file__).resolve().parent.parent
 EX = ROOT / "examples"
-
-
-def _module():
-    spec = importlib.util.spec_from_file_location("check_files", ROOT / "benchmarks" / "check_files.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def _folder(tmp_path: Path) -> Path:
@@ -42,7 +36,7 @@ def _folder(tmp_path: Path) -> Path:
 def test_pairing_rules(tmp_path):
     root = _folder(tmp_path)
     pairs = {p.relative_to(root).as_posix(): d and d.relative_to(root).as_posix()
-             for p, d in _module().pair(root)}
+             for p, d in check_files.pair(root)}
     assert pairs == {"split/p01.pddl": "split/domain.pddl", "ippc/p01.pddl": "ippc/p01.pddl",
                      "named/p03.pddl": "named/p03-domain.pddl",
                      "named/p04.pddl": "named/p03-domain.pddl", "named/p05.pddl": None}
@@ -52,7 +46,7 @@ def test_pairing_rules(tmp_path):
 def test_statuses_in_the_csv(tmp_path, command):
     root = _folder(tmp_path)
     out = tmp_path / "out.csv"
-    assert _module().main([str(root), "--out", str(out), "--timeout", "60", "--command", command]) == 0
+    assert check_files.main([str(root), "--out", str(out), "--timeout", "60", "--command", command]) == 0
     rows = {Path(r["file"]).relative_to(root).as_posix(): r for r in csv.DictReader(out.open())}
     assert {k: r["status"] for k, r in rows.items()} == {
         "split/p01.pddl": "accepted", "ippc/p01.pddl": "accepted", "named/p03.pddl": "accepted",

@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from benchmarks import generate as GEN
+import generate as GEN
 from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.logic.spec import read_spec
 from symsg.model.build import build_game

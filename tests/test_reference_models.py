@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 import reference_models as R
-from benchmarks import generate as GEN
+import generate as GEN
 from symsg import explicit
 from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.logic.spec import read_spec

@@ -17,7 +17,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from benchmarks.scaling import pickplace_game
+from scaling import pickplace_game
 from games import wide_games
 
 from symsg.dd import Manager

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 import reference_models as ref
-from benchmarks.scaling import pickplace_game
+from scaling import pickplace_game
 
 from symsg.symbolic import ORDERS, model_stats, solve
 
