@@ -1,7 +1,7 @@
 """Composed task automata: one minimal DFA per conjunct, never the product.
 
 The composition must accept exactly what the whole task's minimal DFA accepts
-(checked against the independent LTLf semantics of test_dfa_properties), and
+(checked against the independent LTLf semantics of tests/ltlf_oracle.py), and
 a game whose automaton is composed must have the same values, counts and
 product as the same game with the explicit product automaton, in both
 engines (checked against the fixpoint oracle of tests/games.py).
@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from games import close, naive_product, values, wide_games
-from test_dfa_properties import formulas, holds, traces
+from ltlf_oracle import formulas, holds, traces
 from symsg.explicit import solve as explicit_solve
 from symsg.logic.dfa import ltlf_to_dfa, task_automata
 from symsg.logic.ltlf_ast import LAnd

@@ -10,7 +10,7 @@ import textwrap
 
 import numpy as np
 import pytest
-from test_dd_brute import to_array
+from dd_brute import to_array
 
 from symsg.dd import Manager, _cudd
 from symsg.errors import MemoryLimit, ResourceLimit, TimeLimit

@@ -1,7 +1,7 @@
 """Every ADD operation of symsg.dd equals brute force over all 2**n assignments.
 
 Random ADDs over <= 8 variables come from random expression trees
-(test_dd_brute.py), built once with symsg.dd and once with numpy arrays.
+(tests/dd_brute.py), built once with symsg.dd and once with numpy arrays.
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
-from test_dd_brute import abstract, assignment, bits, boolean_functions, brute, build, close, functions, to_array
+from dd_brute import abstract, assignment, bits, boolean_functions, brute, build, close, functions, to_array
 
 from symsg.dd import Manager
 

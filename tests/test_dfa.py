@@ -8,16 +8,12 @@ import re
 
 import pytest
 
+from ltlf_oracle import holds           # the independent reference semantics
 from symsg.errors import InputError
 from symsg.logic.dfa import ltlf_to_dfa
 from symsg.logic.dfa_export import dfa_to_dot, dfa_to_json
 from symsg.logic.ltlf_ast import eval_prop
 from symsg.logic.ltlf_parser import parse_ltlf
-
-try:  # the independent reference semantics
-    from test_dfa_properties import holds
-except ImportError:  # tests/ imported as a package
-    from tests.test_dfa_properties import holds
 
 
 def sequencing(n: int) -> str:
