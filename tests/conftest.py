@@ -38,10 +38,18 @@ EXAMPLES = ROOT / "examples"
 
 _RELAXED = dict(deadline=None, suppress_health_check=[
     HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
-settings.register_profile("ci", max_examples=50, **_RELAXED)
-settings.register_profile("dev", max_examples=10, **_RELAXED)
-settings.register_profile("thorough", max_examples=1000, **_RELAXED)
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+PROFILES = {"ci": 50, "dev": 10, "thorough": 1000}      # name -> examples per property
+for _name, _examples in PROFILES.items():
+    settings.register_profile(_name, max_examples=_examples, **_RELAXED)
+
+
+def pytest_configure(config):
+    """Load the profile ``HYPOTHESIS_PROFILE`` names, before any test is collected."""
+    profile = os.environ.get("HYPOTHESIS_PROFILE", "ci")
+    if profile not in PROFILES:
+        raise pytest.UsageError(f"HYPOTHESIS_PROFILE={profile!r}: expected one of "
+                                f"{', '.join(PROFILES)}")
+    settings.load_profile(profile)
 
 
 class Examples:
