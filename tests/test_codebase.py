@@ -1,11 +1,16 @@
-"""Docstrings and comments in symsg/ say what and why, not how fast it was once.
+"""Rules of the codebase that a reviewer would otherwise check by eye.
 
-A timing figure ("12.3 s", "4x faster"), a date or a note about who worked on
+Docstrings and comments in symsg/ say what and why, not how fast it was once:
+a timing figure ("12.3 s", "4x faster"), a date or a note about who worked on
 the code ("session 5", "the brief") goes stale the day it is written; the
 figures that explain a design choice live in benchmarks/results/ and the
 report, and the code may point there. The scan reads every comment (tokenize)
 and every string statement (module, class and function docstrings, and the
 attribute docstrings after assignments) of the package.
+
+The tests share one harness (tests/conftest.py): example counts come from the
+hypothesis profiles, and imports from pytest's ``pythonpath``, never from a
+test that edits ``sys.path``.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import pytest
 import symsg
 
 PACKAGE = Path(symsg.__file__).resolve().parent
+TESTS = Path(__file__).resolve().parent
 
 FORBIDDEN = {
     "a timing figure": re.compile(
@@ -85,3 +91,32 @@ def test_symsg_prose_has_no_timing_figures_or_work_notes():
            for path in files
            for line, what, text in findings(path.read_text(encoding="utf-8"))]
     assert bad == [], "\n".join(bad)
+
+
+def _calls(path: Path) -> list[tuple[int, str]]:
+    """(line, callee) of every call in ``path`` (code only: strings are not parsed)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return [(node.lineno, ast.unparse(node.func)) for node in ast.walk(tree)
+            if isinstance(node, ast.Call)]
+
+
+def _keywords(path: Path) -> list[tuple[int, str]]:
+    """(line, name) of every keyword argument and constant dict key in ``path``."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = [(node.value.lineno, node.arg) for node in ast.walk(tree)
+           if isinstance(node, ast.keyword) and node.arg]
+    return out + [(key.lineno, key.value) for node in ast.walk(tree) if isinstance(node, ast.Dict)
+                  for key in node.keys if isinstance(key, ast.Constant)]
+
+
+def test_tests_never_edit_sys_path():
+    bad = [f"{path.name}:{line}: {callee}" for path in sorted(TESTS.glob("*.py"))
+           for line, callee in _calls(path) if callee.startswith("sys.path.")]
+    assert bad == [], bad
+
+
+def test_example_counts_come_from_the_profiles():
+    bad = [f"{path.name}:{line}" for path in sorted(TESTS.glob("*.py"))
+           if path.name != "conftest.py"
+           for line, arg in _keywords(path) if arg == "max_examples"]
+    assert bad == [], bad
