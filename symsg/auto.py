@@ -25,9 +25,9 @@ number of states. Then, for the numerical phase:
    otherwise the hybrid engine enumerates the maybe states and continues
    from the probe's iterate (a lower bound, so no work is lost).
 
-The ADD-size rule follows what a prototype of pure ADD value iteration showed
-(small value ADDs, but matrix-vector products far larger and slower than numpy
-below about 10^5 states): symbolic iteration wins only where the value
+The ADD-size rule follows from how pure ADD value iteration behaves (small value
+ADDs, but matrix-vector products far larger and slower than numpy's below about
+10^5 states): symbolic iteration wins only where the value
 function compresses well (few distinct values, much structure), and PRISM's
 hybrid engine for the cases where it does not. ``Result.engine`` is
 ``"auto(symbolic)"`` or ``"auto(hybrid)"``; ``Result.stats["engine_choice"]``
