@@ -220,10 +220,11 @@ def analyse(ctx: Context, guards, objective: str, *, epsilon: float, sound: bool
 
     ``sweeps`` is the iteration's schedule (``iteration.Sweeps``): chained by default,
     for sound iteration too (its upper iterate sweeps the same batches from above,
-    ``iteration.UpperSweeps``). Strategy checks pass ``"jacobi"``: with the robot's choice fixed, a loop through a batch
-    that comes once per chained sweep (the robot waiting while the human dithers)
-    makes a chained sweep converge no faster than a Gauss-Seidel one at several
-    times its cost, and a Gauss-Seidel sweep no faster than Jacobi steps."""
+    ``iteration.UpperSweeps``). Strategy checks pass ``"jacobi"``: with the robot's
+    choice fixed, a loop through a batch that comes once per chained sweep (the robot
+    waiting while the human dithers) makes a chained sweep converge no faster than a
+    Gauss-Seidel one at several times its cost, and a Gauss-Seidel sweep no faster
+    than Jacobi steps."""
     st = stage(ctx, guards, objective, times, stages)
     out = {"maxer": st.maxer, "reacher": st.reacher, "reward": st.reward, "target": st.target,
            "iterations": 0, "certified": True, "sweeps": st.sweeps}

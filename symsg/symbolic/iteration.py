@@ -366,7 +366,8 @@ class _Deflation(_EndComponentBound):
 
 #: :func:`interval_iteration` deflates after the first sweeps and then after every
 #: DEFLATE_EVERY-th: deflation is sound at any frequency, and deflating every few
-#: sweeps needs as many sweeps as deflating every one (pickplace-lost), at a fraction of its cost
+#: sweeps needs as many sweeps as deflating every one (pickplace-lost), at a fraction
+#: of its cost
 DEFLATE_EVERY = 4
 #: ... its spacing doubling while a deflation lowers the bound at s0 by at most
 #: eps / DEFLATE_IDLE (the sweeps alone bring it down; deflation is sound at any schedule)

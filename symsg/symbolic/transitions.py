@@ -399,9 +399,9 @@ def absorb_unchanged(enc: Encoding, game: ir.Game, norm: list, keyed: dict) -> i
     "the human stays" next to "the human moves": as its own group the no-op's
     Q-value is the whole value function, and the maximum over "move to l for l !=
     here" and "stay" depends on where the agent is, whereas over "move to l (here
-    included)" it does not, and the value ADD's products stay smaller. Only unconditional assignments count: an outcome with a
-    conditional assignment to ``x`` keeps the action out for ``x``. Returns how
-    many actions were absorbed.
+    included)" it does not, and the value ADD's products stay smaller. Only
+    unconditional assignments count: an outcome with a conditional assignment to
+    ``x`` keeps the action out for ``x``. Returns how many actions were absorbed.
     """
     sizes = [v.size for v in game.variables]
     absorbed = 0
@@ -513,7 +513,8 @@ def split_connectors(batches: list[list]) -> tuple[list[list], list[list]]:
     every l). Moves connect the other steps of a plan (move, grasp, move,
     place), so the chained fixpoints apply the connectors after every other
     batch: one sweep then follows a whole plan instead of one step of it, and
-    the fixpoints (Prob0, reachability) take fewer sweeps. No connectors (all batches of one width) gives the plain order.
+    the fixpoints (Prob0, reachability) take fewer sweeps. No connectors (all
+    batches of one width) gives the plain order.
     """
     widest = max((len(b) for b in batches), default=0)
     connectors = [b for b in batches if len(b) == widest]
