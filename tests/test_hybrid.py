@@ -244,7 +244,6 @@ def test_random_games_with_free_actions_equal_explicit(game, objective, data):
     assert close(res.value, ref.value, 1e-6), (res.value, ref.value)
 
 
-@settings(**SETTINGS)
 @given(ir_games(max_vars=2, max_domain=3, max_actions=4, max_q=2), st.sampled_from(OBJECTIVES))
 def test_checking_the_strategy_leaves_the_result_alone(game, objective):
     plain = hybrid.solve(game, objective, epsilon=1e-6, sound=True)
