@@ -25,9 +25,9 @@ number of states. Then, for the numerical phase:
    otherwise the hybrid engine enumerates the maybe states and continues
    from the probe's iterate (a lower bound, so no work is lost).
 
-The ADD-size rule follows what a prototype of pure ADD value iteration showed
-(small value ADDs, but matrix-vector products far larger and slower than numpy
-below about 10^5 states): symbolic iteration wins only where the value
+The ADD-size rule follows from how pure ADD value iteration behaves (small value
+ADDs, but matrix-vector products far larger and slower than numpy's below about
+10^5 states): symbolic iteration wins only where the value
 function compresses well (few distinct values, much structure), and PRISM's
 hybrid engine for the cases where it does not. ``Result.engine`` is
 ``"auto(symbolic)"`` or ``"auto(hybrid)"``; ``Result.stats["engine_choice"]``
@@ -147,8 +147,8 @@ def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, soun
             return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
                              max_iterations=max_iterations, check_strategy=check_strategy)
         # the ADD's growth during the first sweeps is reported but does not decide: chained,
-        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost 5 x 8:
-        # 719, 2,152, 5,497, 8,948, 9,701, 6,584 nodes in the first six sweeps)
+        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost: it
+        # grows several-fold over the first sweeps before it shrinks)
         small = nodes[-1] * COMPRESSION <= num
         cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
         if small and cheap:

@@ -15,39 +15,24 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
-import symsg
 from symsg import explicit, symbolic
 from symsg.dd import Manager, arrays
 from symsg.errors import InputError
 from symsg.model import ir
 from symsg.symbolic import hybrid
-from games import exact_value, ir_games, naive_product
+from games import close, exact_value, ir_games, naive_product
 
-ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = [("arch", "spec.ltlf"), ("deadlock", "spec.ltlf"), ("pickplace", "spec.ltlf"),
             ("pickplace-prob", "spec.ltlf"), ("tictactoe", "spec.ltlf"),
             ("tictactoe", "spec-humanwin.ltlf")]
 OBJECTIVES = ("pmax", "pmin", "rmin", "rmax")
 COUNTS = ("states", "choices", "transitions", "deadlocks", "product_states")
-SETTINGS = dict(max_examples=25, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-
-
-def close(a: float, b: float, tol: float = 1e-6) -> bool:
-    """Within ``tol``, relative above 1: expected costs of 50 and more with a contraction
-    of 0.94 per step are within 1e-6 absolute only by chance under the plain stopping
-    rule (epsilon 1e-9 relative; a random rmin game with value 52: hybrid 1.1e-6 below,
-    explicit 2.5e-8)."""
-    if math.isinf(a) or math.isinf(b):
-        return a == b
-    return abs(a - b) <= tol * max(1.0, abs(b))
 
 
 # ---------------------------------------------------------------- DD -> arrays
@@ -75,7 +60,6 @@ def _build(m: Manager, n: int, table):
     return f
 
 
-@settings(max_examples=80, deadline=None)
 @given(random_adds())
 def test_minterms_and_evaluate_equal_brute_force(spec):
     n, table, perm = spec
@@ -93,7 +77,6 @@ def test_minterms_and_evaluate_equal_brute_force(spec):
     assert got.tolist() == [f.eval({i: (k >> i) & 1 for i in range(n)}) for k in range(1 << n)]
 
 
-@settings(max_examples=60, deadline=None)
 @given(random_adds(), st.integers(0, 3))
 def test_exact_sum_equals_brute_force(spec, extra):
     n, table, perm = spec
@@ -151,11 +134,6 @@ def check_strategy_attains(game: ir.Game, res, objective: str, expected: float) 
 
 # ---------------------------------------------------------------- shipped examples
 
-def _load(name: str, spec: str):
-    d = ROOT / "examples" / name
-    return symsg.load(d / "problem.pddl", d / spec)
-
-
 def _cases():
     for (name, spec), obj in itertools.product(EXAMPLES, OBJECTIVES):
         slow = name == "tictactoe" and (obj != "pmax" or spec != "spec.ltlf")
@@ -164,8 +142,8 @@ def _cases():
 
 
 @pytest.mark.parametrize("name,spec,objective", list(_cases()))
-def test_examples_hybrid_equals_explicit(name, spec, objective):
-    problem = _load(name, spec)
+def test_examples_hybrid_equals_explicit(name, spec, objective, examples):
+    problem = examples.problem(name, spec)
     game = problem.build("hybrid")
     try:
         res = game.solve(objective)
@@ -186,8 +164,8 @@ def test_examples_hybrid_equals_explicit(name, spec, objective):
                                                     marks=[pytest.mark.slow] if n == "tictactoe"
                                                     else [])
                                        for n, s in EXAMPLES])
-def test_examples_hybrid_equals_symbolic(name, spec):
-    game = _load(name, spec).build("hybrid").ir
+def test_examples_hybrid_equals_symbolic(name, spec, examples):
+    game = examples.game(name, spec)
     obj = game.default_objective or "pmax"
     res = hybrid.solve(game, obj, check_strategy=True)
     ref = symbolic.solve(game, obj, check_strategy=False)
@@ -198,9 +176,9 @@ def test_examples_hybrid_equals_symbolic(name, spec):
 
 
 @pytest.mark.slow
-def test_tictactoe_hybrid_equals_symbolic_iterated():
+def test_tictactoe_hybrid_equals_symbolic_iterated(examples):
     """pmin on tic-tac-toe: values strictly inside (0, 1), both players' choices matter."""
-    game = _load("tictactoe", "spec.ltlf").build("hybrid").ir
+    game = examples.game("tictactoe")
     res = hybrid.solve(game, "pmin")
     ref = symbolic.solve(game, "pmin", check_strategy=False)
     assert res.iterations > 0 and 0.0 < res.value < 1.0
@@ -209,7 +187,6 @@ def test_tictactoe_hybrid_equals_symbolic_iterated():
 
 # ---------------------------------------------------------------- random games
 
-@settings(**SETTINGS)
 @given(ir_games(), st.sampled_from(OBJECTIVES))
 def test_random_games_hybrid_equals_explicit_and_symbolic(game, objective):
     ref = explicit.solve(game, objective, epsilon=1e-9)
@@ -223,7 +200,6 @@ def test_random_games_hybrid_equals_explicit_and_symbolic(game, objective):
         assert close(res.stats["strategy_value"], ref.value, 1e-5)
 
 
-@settings(**SETTINGS)
 @given(ir_games(max_vars=2, max_domain=3, max_actions=4, max_q=2), st.sampled_from(OBJECTIVES))
 def test_random_games_sound_bounds_contain_exact_value(game, objective):
     prod = naive_product(game)
@@ -241,9 +217,9 @@ def test_random_games_sound_bounds_contain_exact_value(game, objective):
         assert res.upper - res.lower <= 1e-6 * scale + 1e-12
 
 
-def test_strategy_items_cover_live_states():
+def test_strategy_items_cover_live_states(examples):
     """items() lists each live product state of the player once, with the action() answer."""
-    game = _load("arch", "spec.ltlf").build("hybrid").ir
+    game = examples.game("arch")
     res = hybrid.solve(game, "pmax")
     product = explicit.build(game)
     live = {(product.game_graph.state(int(product.state[i])), int(product.q[i]))
@@ -256,7 +232,6 @@ def test_strategy_items_cover_live_states():
         assert res.strategy.action(s, q) == name
 
 
-@settings(**SETTINGS)
 @given(ir_games(), st.sampled_from(("rmin", "rmax")), st.data())
 def test_random_games_with_free_actions_equal_explicit(game, objective, data):
     """Zero-cost actions (possible zero-cost end components): the same answer as explicit."""
@@ -269,7 +244,6 @@ def test_random_games_with_free_actions_equal_explicit(game, objective, data):
     assert close(res.value, ref.value, 1e-6), (res.value, ref.value)
 
 
-@settings(**SETTINGS)
 @given(ir_games(max_vars=2, max_domain=3, max_actions=4, max_q=2), st.sampled_from(OBJECTIVES))
 def test_checking_the_strategy_leaves_the_result_alone(game, objective):
     plain = hybrid.solve(game, objective, epsilon=1e-6, sound=True)

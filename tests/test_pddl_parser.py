@@ -8,7 +8,7 @@ from fractions import Fraction
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from symsg.errors import SymsgError
 from symsg.frontend import pddl_ast as A
@@ -142,7 +142,13 @@ def _example_pairs():
     return out
 
 
-@pytest.mark.parametrize("domain,problem", _example_pairs() or [pytest.param(None, None, marks=pytest.mark.skip("no examples yet"))])
+def test_every_shipped_example_is_checked():
+    # an empty parameter list would make the next test a silent skip
+    folders = {p.parent for p in (ROOT / "examples").glob("*/problem*.pddl")}
+    assert folders and {problem.parent for _, problem in _example_pairs()} == folders
+
+
+@pytest.mark.parametrize("domain,problem", _example_pairs())
 def test_shipped_examples_parse_and_check(domain, problem):
     d = read_domain(str(domain))
     p = read_problem(str(problem))
@@ -152,7 +158,6 @@ def test_shipped_examples_parse_and_check(domain, problem):
     check_problem(d, p)
 
 
-@settings(max_examples=80, deadline=None)
 @given(st.data())
 def test_mutated_files_fail_only_with_symsg_errors(data):
     """Random edits of a real file either parse or raise a positioned SymsgError, never
