@@ -85,9 +85,10 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
     # below the size threshold nothing is rounded: the same iterates as exact sweeps
     exact = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
                                       approximate=False)
+    monkeypatch.setattr(iteration, "ROUND_MIN_NODES", max(sizes) + 1)
     small = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
                                       approximate=True)
-    assert max(sizes) < iteration.ROUND_MIN_NODES and small[0] == exact[0]
+    assert small[0] == exact[0]
     monkeypatch.setattr(iteration, "ROUND_MIN_NODES", 0)      # round every value ADD
     out = {}
     for approximate in (False, True):
@@ -212,3 +213,10 @@ def test_upper_sweeps_descend_and_stay_above_the_value(game, objective, mode):
         if new == u:
             break
         u = new
+
+
+def test_rounding_waits_for_the_add_to_grow_when_it_does_not_pay():
+    # a rounding that shrinks the ADD keeps the threshold; one that does not doubles the size
+    assert iteration.next_round_min(10_000, 5_000, 2_000) == 2_000
+    assert iteration.next_round_min(10_000, int(10_000 * iteration.ROUND_GAIN) + 1,
+                                    2_000) == 20_000

@@ -102,6 +102,8 @@ class Sweeps:
         self.batch_classes = [affine_classes(b) for b in self.batches]
         #: None, or k: approximate sweeps on the grid 2**-k (set by :func:`value_iteration`)
         self.grid: int | None = None
+        #: sweeps round value ADDs of at least this many nodes (:func:`next_round_min`)
+        self.round_min = ROUND_MIN_NODES
         self.min_classes = affine_classes(self.groups[1 - maxer])
 
     def _max(self, v, classes):
@@ -120,9 +122,14 @@ class Sweeps:
 
     def _rounded(self, old, new):
         """``new`` rounded down to the grid (if any) when it is large, never below ``old``."""
-        if self.grid is None or new.node_count() < ROUND_MIN_NODES:
+        if self.grid is None:
             return new
-        return old.max(new.round_down(self.grid))
+        n = new.node_count()
+        if n < self.round_min:
+            return new
+        out = old.max(new.round_down(self.grid))
+        self.round_min = next_round_min(n, out.node_count(), self.round_min)
+        return out
 
     def __call__(self, v):
         """One sweep (see the class docstring); with :attr:`grid` set (never for Jacobi
@@ -150,8 +157,17 @@ MAX_CHAIN_COST = 16
 #: change (:func:`value_iteration`); and stop rounding once the grid is finer than 2**-GRID_MAX
 GRID_BELOW_CHANGE = 7
 GRID_MAX = 60
-#: ... and round only value ADDs of at least this many nodes
-ROUND_MIN_NODES = 10_000
+#: ... and round only value ADDs of at least this many nodes, at first
+ROUND_MIN_NODES = 2_000
+#: a rounding that leaves more than this share of the nodes did not pay
+ROUND_GAIN = 0.9
+
+
+def next_round_min(before: int, after: int, current: int) -> int:
+    """The size from which to round next, after rounding shrank ``before`` nodes to
+    ``after``: unchanged if rounding paid, else twice ``before`` (the values' digits are
+    already coarse: round again only once the ADD has grown)."""
+    return current if after <= ROUND_GAIN * before else 2 * before
 
 
 def refine_grid(ctx, sweep: Sweeps, old, new) -> None:
@@ -182,9 +198,10 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     the converged size in as many sweeps, and both iterates stay below the value. The
     grid stays below 2**-7 times the last change, so the stopping rule (a change below
     eps) is decided by the values, not by the rounding. Only value ADDs of at least
-    :data:`ROUND_MIN_NODES` nodes are rounded: on small ones rounding costs more than it
-    saves, and the tail of the iteration, where the ADD is near its converged size,
-    stays exact. Rounding is done once per sweep (:class:`Sweeps`), and not for Jacobi
+    :data:`ROUND_MIN_NODES` nodes are rounded (on small ones rounding costs more than it
+    saves), and where a rounding does not shrink the ADD (:data:`ROUND_GAIN`), the
+    values' digits are already coarse: sweeps round again only once the ADD has doubled
+    (:func:`next_round_min`). Rounding is done once per sweep (:class:`Sweeps`), and not for Jacobi
     steps (strategy checks, sound iteration): there a step is a fraction of a sweep,
     and the rounding's intermediate ADDs bring garbage collections, which empty CUDD's
     cache.
@@ -228,6 +245,7 @@ class UpperSweeps:
     def __init__(self, lower: Sweeps):
         self.s = lower
         self.q: dict[int, object] = {}
+        self.round_min = ROUND_MIN_NODES
 
     def _batch_q(self, classes, u):
         s = self.s
@@ -256,9 +274,12 @@ class UpperSweeps:
                 u = s._min(u).min(u)
         if not UPPER_MIN_EVERY_BATCH:
             u = s._min(u).min(u)
-        if s.grid is None or u.node_count() < ROUND_MIN_NODES:
+        n = u.node_count()
+        if s.grid is None or n < self.round_min:
             return u
-        return start.min(-((-u).round_down(s.grid)))      # rounded up, as the lower down
+        out = start.min(-((-u).round_down(s.grid)))      # rounded up, as the lower down
+        self.round_min = next_round_min(n, out.node_count(), self.round_min)
+        return out
 
 
 class _EndComponentBound:
@@ -406,14 +427,14 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
         # the upper bound's sweep and deflation each cost about as much as the lower sweep:
         # it is swept while it moves at least as much as the lower bound, and every
         # UPPER_EVERY-th sweep regardless; deflated at first, then on a schedule whose
-        # spacing doubles while deflating does not lower it at s0, and, while deflating
-        # does, whenever its sweep left it where it was at s0 (only deflation moves it)
+        # spacing doubles while deflating does not lower it at s0, and whenever its sweep
+        # left it where it was at s0 (only deflation can move it then)
         new_upper = upper
         if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0:
             new_upper = down(upper)
             swept = ctx.value_at_initial(new_upper)
             stuck = swept >= up
-            if it < DEFLATE_EVERY or it >= due or (stuck and every == DEFLATE_EVERY):
+            if it < DEFLATE_EVERY or it >= due or stuck:
                 new_upper = deflate(new_lower, new_upper, it)
                 if it >= due:
                     idle = swept - ctx.value_at_initial(new_upper) <= eps / DEFLATE_IDLE
