@@ -61,6 +61,7 @@ def child(problem: str, spec: str, engine: str, objective: str,
     import symsg
     from symsg import api
     from symsg.errors import ResourceLimit
+    from symsg.model.solution import SolveOptions
 
     name, kw = engine, {}
     if engine == "symbolic-nocheck":
@@ -68,10 +69,10 @@ def child(problem: str, spec: str, engine: str, objective: str,
     if max_memory is not None:
         kw["max_memory"] = max_memory
     game = symsg.load(problem, spec).build(name).ir
-    mod = api.engine_module(name)
+    solver = api.get_engine(name)
     t0 = time.perf_counter()
     try:
-        res = mod.solve(game, objective, **kw)
+        res = solver.solve(game, objective, SolveOptions(**kw))
     except (ResourceLimit, MemoryError) as exc:   # a memory limit: a result, not a crash
         print(json.dumps({"status": "limit", "error": (str(exc) or type(exc).__name__)[:300],
                           "solve_s": time.perf_counter() - t0,

@@ -26,26 +26,49 @@ from pathlib import Path
 
 from symsg.errors import InputError, IterationLimit, Note, Span, did_you_mean
 from symsg.model import ir
-from symsg.model.solution import DEFAULT_MAX_ITERATIONS, Result, check_objective, check_solve_options
+from symsg.model.solution import (DEFAULT_MAX_ITERATIONS, Engine, Limits, Result, SolveOptions,
+                                  check_objective)
 from symsg.progress import report
 from symsg.resources import examples_dir
 
 log = logging.getLogger(__name__)
 
-#: engines by name -> module implementing ``solve`` and ``model_stats`` (the interface: symsg.model.solution)
-ENGINES = {
-    "symbolic": "symsg.symbolic",
-    "explicit": "symsg.explicit",
-    "hybrid": "symsg.symbolic.hybrid",
-    "auto": "symsg.auto",
-}
+class LazyEngine:
+    """A registered engine whose package is imported on first use, so that ``import
+    symsg`` and the command line's start-up stay cheap (numpy, CUDD). It has the
+    :class:`~symsg.model.solution.Engine` protocol; :meth:`load` is the engine itself."""
+
+    def __init__(self, name: str, module: str):
+        self.name = name
+        self.module = module
+
+    def load(self) -> Engine:
+        """The engine object ``ENGINE`` of the package (imported now if it is not yet)."""
+        return importlib.import_module(self.module).ENGINE
+
+    def solve(self, game: ir.Game, objective: str, options: SolveOptions) -> Result:
+        return self.load().solve(game, objective, options)
+
+    def model_stats(self, game: ir.Game, limits: Limits) -> dict:
+        return self.load().model_stats(game, limits)
+
+
+#: the engines of ``--engine``, by name (the contract: symsg.model.solution.Engine)
+ENGINES: dict[str, LazyEngine] = {name: LazyEngine(name, module) for name, module in (
+    ("symbolic", "symsg.symbolic"),
+    ("explicit", "symsg.explicit"),
+    ("hybrid", "symsg.symbolic.hybrid"),
+    ("auto", "symsg.auto"),
+)}
 DEFAULT_ENGINE = "auto"
 
 
-def engine_module(name: str):
+def get_engine(name: str) -> Engine:
+    """The engine registered as ``name``, its package imported; an InputError naming the
+    registered ones if there is none."""
     if name not in ENGINES:
         raise InputError(f"unknown engine '{name}': expected one of {', '.join(ENGINES)}")
-    return importlib.import_module(ENGINES[name])
+    return ENGINES[name].load()
 
 
 _DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\s+([^\s()]+)", re.IGNORECASE)
@@ -138,7 +161,7 @@ class Problem:
         """Ground the problem into the engine-neutral game IR, to be solved by ``engine``."""
         from symsg.model.build import build_game
 
-        engine_module(engine)  # fail early on an unknown engine
+        get_engine(engine)  # fail early on an unknown engine
         t = time.perf_counter()
         report("ground")
         game = build_game(self.domain, self.problem, self.spec, self.turns)
@@ -179,8 +202,7 @@ class Game:
 
     def stats(self, *, timeout: float | None = None, max_memory: int | None = None) -> dict:
         """Model statistics without solving: states, choices, transitions, deadlocks, ..."""
-        mod = engine_module(self.engine)
-        stats = mod.model_stats(self.ir, timeout=timeout, max_memory=max_memory)
+        stats = get_engine(self.engine).model_stats(self.ir, Limits(timeout, max_memory))
         stats.setdefault("time_s", {}).update(self.time_s)
         return stats
 
@@ -197,12 +219,11 @@ class Game:
         result is not certified (``lower``/``upper`` None).
         """
         obj = check_objective(objective or self.ir.default_objective or "pmax")
-        check_solve_options(epsilon, max_iterations)
+        options = SolveOptions(epsilon=epsilon, sound=sound, timeout=timeout,
+                               max_memory=max_memory, max_iterations=max_iterations,
+                               check_strategy=check_strategy)
         self._check_against_metric(obj)
-        mod = engine_module(self.engine)
-        res = mod.solve(self.ir, obj, epsilon=epsilon, sound=sound, timeout=timeout,
-                        max_memory=max_memory, max_iterations=max_iterations,
-                        check_strategy=check_strategy)
+        res = get_engine(self.engine).solve(self.ir, obj, options)
         res.stats.setdefault("players", list(self.ir.players))
         for k, v in self.time_s.items():
             res.time_s.setdefault(k, v)

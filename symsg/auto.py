@@ -7,7 +7,7 @@ most that many reachable product states. There enumeration costs little and nump
 iteration beats decision diagrams, whose fixed costs (many effect groups, each a few
 ADD operations per sweep) dominate small models such as tic-tac-toe.
 
-Every other solve starts symbolically (:class:`symsg.symbolic.hybrid.Pipeline`): the
+Every other solve starts symbolically (:class:`symsg.symbolic.pipeline.Pipeline`): the
 model, reachability and the game Prob0/Prob1 sets are built as decision
 diagrams, whose size depends on the model's structure rather than on its
 number of states. Then, for the numerical phase:
@@ -39,15 +39,18 @@ from __future__ import annotations
 import logging
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
 from symsg import explicit
-from symsg.errors import MemoryLimit, ResourceLimit
+from symsg.errors import MemoryLimit
 from symsg.model import ir
-from symsg.model.solution import Result, check_objective
-from symsg.symbolic import engine as sym_engine
-from symsg.symbolic.hybrid import Pipeline, available_memory, fits_in_codes
+from symsg.model.solution import Limits, Result, SolveOptions, check_objective
+from symsg.symbolic.engine import SymbolicEngine
+from symsg.symbolic.hybrid import HybridIteration, available_memory, estimate_bytes, fits_in_codes
+from symsg.symbolic.pipeline import Decided, Pipeline, SymbolicIteration
+from symsg.symbolic.product import DEFAULT_ORDER
 
 log = logging.getLogger(__name__)
 
@@ -70,114 +73,126 @@ def _phases(numeric: str) -> dict:
             "hybrid (explicit on the maybe states, symbolic elsewhere)"}
 
 
-def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
-          timeout: float | None = None, max_memory: int | None = None,
-          max_iterations: int = 1_000_000, order: str = sym_engine.DEFAULT_ORDER,
-          check_strategy: bool = False) -> Result:
-    """Solve ``game`` choosing the engine per phase (module docstring); the engine interface."""
-    objective = check_objective(objective)
-    t_start = time.perf_counter()
-    bound = math.prod(float(v.size) for v in game.variables) * game.automaton.num_states
-    if bound <= EXPLICIT_STATES:
-        return _explicit(game, objective, f"at most {bound:,.0f} product states (the "
-                         f"product of the variables' domains)", epsilon=epsilon, sound=sound,
-                         timeout=timeout, max_memory=max_memory,
-                         max_iterations=max_iterations, check_strategy=check_strategy)
-    pipe = None
-    try:
-        pipe = Pipeline(game, objective, timeout=timeout, max_memory=max_memory, order=order)
-        reachable = pipe.stats["product_states"]
-        if reachable <= EXPLICIT_STATES:
-            left = None if timeout is None else max(0.0, timeout - (time.perf_counter() - t_start))
-            return _explicit(game, objective, f"{reachable:,} reachable product states",
-                             epsilon=epsilon, sound=sound, timeout=left,
-                             max_memory=max_memory, max_iterations=max_iterations,
-                             check_strategy=check_strategy)
-        st = pipe.qualitative()
-        if st.decided is not None:
-            choice = dict(_phases("symbolic"), iterate="none",
-                          reason="the initial state is decided by Prob0/Prob1")
-            res = pipe.finish_decided(st, "auto(symbolic)", epsilon=epsilon,
-                                      max_iterations=max_iterations,
-                                      check_strategy=check_strategy)
-            res.stats["engine_choice"] = choice
-            return res
-        num = pipe.maybe_count(st)
-        need = pipe.estimate_bytes(num)
-        avail = available_memory()
-        budget = int(MEMORY_SHARE * avail) if max_memory is None else min(max_memory, avail)
-        per_state = pipe.stats["transitions"] / max(1, pipe.stats["states"])
-        ns = explicit_ns_per_transition(int(num * per_state))
-        explicit_step = ns * 1e-9 * num * per_state
-        measured = {"maybe_states": num, "hybrid_bytes_estimate": need, "memory_budget": budget,
-                    "explicit_ns_per_transition": ns, "explicit_step_s_estimate": explicit_step}
-        if not fits_in_codes(game):
-            reason = ("the product's states have no 64-bit code (the variables' domains are "
-                      "too large): the hybrid engine cannot enumerate them")
-            return _symbolic(pipe, st, reason, measured, None, 0, epsilon=epsilon, sound=sound,
-                             max_iterations=max_iterations, check_strategy=check_strategy)
-        if need > budget:
-            reason = (f"the {num} undecided states need ~{need >> 20} MiB as arrays, over the "
-                      f"budget of {budget >> 20} MiB")
-            return _symbolic(pipe, st, reason, measured, None, 0, epsilon=epsilon, sound=sound,
-                             max_iterations=max_iterations, check_strategy=check_strategy)
-        # the probe
-        limit = max(PROBE_MIN_S, PROBE_SHARE * (time.perf_counter() - t_start))
-        t0 = time.perf_counter()
-        v, done, nodes, last = st.v0, 0, [], 0.0
-        converged = False
-        while done < PROBE_ITERATIONS:
-            t1 = time.perf_counter()
-            v, k, converged, nn = pipe.symbolic_iterate(st, v, 1, epsilon=epsilon,
-                                                        max_iterations=max_iterations - done)
-            last = time.perf_counter() - t1
-            done += k
-            nodes += nn
-            if converged or (done >= 3 and nodes[-1] * COMPRESSION > num) \
-                    or time.perf_counter() - t0 > limit:
-                break
-        probe_s = time.perf_counter() - t0
-        step = last if done > 1 else probe_s     # the first sweep pays for warming caches
-        half = nodes[len(nodes) // 2] if nodes else 1
-        growth = nodes[-1] / max(1, half) if nodes else 1.0
-        measured.update(probe_iterations=done, probe_value_nodes=nodes,
-                        probe_s_per_iteration=step, probe_growth=growth)
-        if converged:
-            reason = f"symbolic iteration converged within the {done}-iteration probe"
-            return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
-                             max_iterations=max_iterations, check_strategy=check_strategy)
-        # the ADD's growth during the first sweeps is reported but does not decide: chained,
-        # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost: it
-        # grows several-fold over the first sweeps before it shrinks)
-        small = nodes[-1] * COMPRESSION <= num
-        cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
-        if small and cheap:
-            reason = (f"the value ADD stays small ({nodes[-1]} nodes for {num} undecided "
-                      f"states, growth x{growth:.2f}) and a symbolic sweep ({step * 1e3:.1f} ms) "
-                      f"costs at most the {JACOBI_PER_SWEEP} explicit steps it replaces "
-                      f"(~{explicit_step * 1e3:.1f} ms each)")
-            return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
-                             max_iterations=max_iterations, check_strategy=check_strategy)
-        why = (f"the value ADD has {nodes[-1]} nodes for {num} undecided states "
-               f"(growth x{growth:.2f})" if not small else
-               f"a symbolic sweep takes {step * 1e3:.1f} ms against {JACOBI_PER_SWEEP} explicit "
-               f"steps of ~{explicit_step * 1e3:.1f} ms")
-        reason = f"{why}; the undecided states fit in memory (~{need >> 20} MiB)"
-        try:
-            res = pipe.finish_hybrid(st, "auto(hybrid)", epsilon=epsilon, sound=sound,
-                                     max_iterations=max_iterations,
-                                     check_strategy=check_strategy, start=v, done=done)
-        except MemoryLimit as exc:
-            reason = f"the hybrid stage ran out of memory ({exc}); symbolic iteration instead"
-            return _symbolic(pipe, st, reason, measured, v, done, epsilon=epsilon, sound=sound,
-                             max_iterations=max_iterations, check_strategy=check_strategy)
-        res.stats["engine_choice"] = dict(_phases("hybrid"), reason=reason, **measured)
-        log.info("auto: hybrid (%s)", reason)
+class AutoEngine:
+    """The engine contract (:class:`~symsg.model.solution.Engine`) choosing the engine per
+    model and per phase (module docstring)."""
+
+    name = "auto"
+
+    def __init__(self, order: str = DEFAULT_ORDER):
+        self.order = order
+
+    def model_stats(self, game: ir.Game, limits: Limits) -> dict:
+        """Model statistics are built symbolically (no enumeration), as every auto solve
+        starts."""
+        out = SymbolicEngine(self.order).model_stats(game, limits)
+        out["engine_choice"] = {"build": "symbolic", "reach": "symbolic",
+                                "reason": "model statistics are counted on the decision diagrams"}
+        return out
+
+    def solve(self, game: ir.Game, objective: str, options: SolveOptions) -> Result:
+        objective = check_objective(objective)
+        t_start = time.perf_counter()
+        bound = math.prod(float(v.size) for v in game.variables) * game.automaton.num_states
+        if bound <= EXPLICIT_STATES:
+            return _explicit(game, objective, f"at most {bound:,.0f} product states (the "
+                             f"product of the variables' domains)", options)
+        pipe = Pipeline(game, objective, options, order=self.order)
+        with pipe.bounds_on_limit():
+            reachable = pipe.stats["product_states"]
+            if reachable <= EXPLICIT_STATES:
+                timeout = options.timeout
+                left = None if timeout is None else max(0.0, timeout - (time.perf_counter()
+                                                                        - t_start))
+                return _explicit(game, objective, f"{reachable:,} reachable product states",
+                                 replace(options, timeout=left))
+            return _choose(pipe, t_start)
+
+
+ENGINE = AutoEngine()
+
+
+def solve(game: ir.Game, objective: str = "pmax", *, order: str = DEFAULT_ORDER,
+          **options) -> Result:
+    """:class:`AutoEngine`'s solve with the fields of :class:`SolveOptions` as keywords."""
+    return AutoEngine(order).solve(game, objective, SolveOptions(**options))
+
+
+
+def _choose(pipe: Pipeline, t_start: float) -> Result:
+    """After the symbolic build: the qualitative stage, then the numeric engine chosen
+    by measuring (module docstring, steps 1-3)."""
+    o = pipe.options
+    st = pipe.qualitative(accepting_decides=True)
+    if st.decided is not None:
+        res = pipe.finish("auto(symbolic)", st, Decided())
+        res.stats["engine_choice"] = dict(_phases("symbolic"), iterate="none",
+                                          reason="the initial state is decided by Prob0/Prob1")
         return res
-    except ResourceLimit as exc:
-        if not exc.partial and pipe is not None:
-            exc.partial = pipe.partial
-        raise
+    num = pipe.maybe_count(st)
+    need = estimate_bytes(pipe, num)
+    avail = available_memory()
+    budget = int(MEMORY_SHARE * avail) if o.max_memory is None else min(o.max_memory, avail)
+    per_state = pipe.stats["transitions"] / max(1, pipe.stats["states"])
+    ns = explicit_ns_per_transition(int(num * per_state))
+    explicit_step = ns * 1e-9 * num * per_state
+    measured = {"maybe_states": num, "hybrid_bytes_estimate": need, "memory_budget": budget,
+                "explicit_ns_per_transition": ns, "explicit_step_s_estimate": explicit_step}
+    if not fits_in_codes(pipe.game):
+        reason = ("the product's states have no 64-bit code (the variables' domains are "
+                  "too large): the hybrid engine cannot enumerate them")
+        return _symbolic(pipe, st, reason, measured, None, 0)
+    if need > budget:
+        reason = (f"the {num} undecided states need ~{need >> 20} MiB as arrays, over the "
+                  f"budget of {budget >> 20} MiB")
+        return _symbolic(pipe, st, reason, measured, None, 0)
+    # the probe
+    limit = max(PROBE_MIN_S, PROBE_SHARE * (time.perf_counter() - t_start))
+    t0 = time.perf_counter()
+    v, done, nodes, last = st.v0, 0, [], 0.0
+    converged = False
+    while done < PROBE_ITERATIONS:
+        t1 = time.perf_counter()
+        v, k, converged, nn = pipe.symbolic_iterate(st, v, min(1, o.max_iterations - done))
+        last = time.perf_counter() - t1
+        done += k
+        nodes += nn
+        if converged or (done >= 3 and nodes[-1] * COMPRESSION > num) \
+                or time.perf_counter() - t0 > limit:
+            break
+    probe_s = time.perf_counter() - t0
+    step = last if done > 1 else probe_s     # the first sweep pays for warming caches
+    half = nodes[len(nodes) // 2] if nodes else 1
+    growth = nodes[-1] / max(1, half) if nodes else 1.0
+    measured.update(probe_iterations=done, probe_value_nodes=nodes,
+                    probe_s_per_iteration=step, probe_growth=growth)
+    if converged:
+        reason = f"symbolic iteration converged within the {done}-iteration probe"
+        return _symbolic(pipe, st, reason, measured, v, done)
+    # the ADD's growth during the first sweeps is reported but does not decide: chained,
+    # rounded sweeps grow the value ADD early and then shrink it (pickplace-lost: it
+    # grows several-fold over the first sweeps before it shrinks)
+    small = nodes[-1] * COMPRESSION <= num
+    cheap = step <= max(explicit_step, 1e-4) * JACOBI_PER_SWEEP
+    if small and cheap:
+        reason = (f"the value ADD stays small ({nodes[-1]} nodes for {num} undecided "
+                  f"states, growth x{growth:.2f}) and a symbolic sweep ({step * 1e3:.1f} ms) "
+                  f"costs at most the {JACOBI_PER_SWEEP} explicit steps it replaces "
+                  f"(~{explicit_step * 1e3:.1f} ms each)")
+        return _symbolic(pipe, st, reason, measured, v, done)
+    why = (f"the value ADD has {nodes[-1]} nodes for {num} undecided states "
+           f"(growth x{growth:.2f})" if not small else
+           f"a symbolic sweep takes {step * 1e3:.1f} ms against {JACOBI_PER_SWEEP} explicit "
+           f"steps of ~{explicit_step * 1e3:.1f} ms")
+    reason = f"{why}; the undecided states fit in memory (~{need >> 20} MiB)"
+    try:
+        res = pipe.finish("auto(hybrid)", st, HybridIteration(start=v, done=done))
+    except MemoryLimit as exc:
+        reason = f"the hybrid stage ran out of memory ({exc}); symbolic iteration instead"
+        return _symbolic(pipe, st, reason, measured, v, done)
+    res.stats["engine_choice"] = dict(_phases("hybrid"), reason=reason, **measured)
+    log.info("auto: hybrid (%s)", reason)
+    return res
 
 
 def explicit_ns_per_transition(transitions: int) -> float:
@@ -199,10 +214,10 @@ def explicit_ns_per_transition(transitions: int) -> float:
     return max(NS_PER_TRANSITION, (time.perf_counter() - t) * 1e9 / n)
 
 
-def _explicit(game: ir.Game, objective: str, why: str, **kw) -> Result:
+def _explicit(game: ir.Game, objective: str, why: str, options: SolveOptions) -> Result:
     reason = f"{why}, at most {EXPLICIT_STATES:,}: small enough to enumerate"
     log.info("auto: explicit (%s)", reason)
-    res = explicit.solve(game, objective, **kw)
+    res = explicit.ENGINE.solve(game, objective, options)
     res.engine = "auto(explicit)"
     res.stats["engine_choice"] = {"build": "explicit", "reach": "explicit",
                                   "prob0": "explicit", "prob1": "explicit",
@@ -211,20 +226,8 @@ def _explicit(game: ir.Game, objective: str, why: str, **kw) -> Result:
     return res
 
 
-def _symbolic(pipe: Pipeline, st, reason: str, measured: dict, v, done: int, *, epsilon: float,
-              sound: bool, max_iterations: int, check_strategy: bool) -> Result:
+def _symbolic(pipe: Pipeline, st, reason: str, measured: dict, v, done: int) -> Result:
     log.info("auto: symbolic (%s)", reason)
-    res = pipe.finish_symbolic(st, "auto(symbolic)", v=v, done=done, epsilon=epsilon,
-                               sound=sound, max_iterations=max_iterations,
-                               check_strategy=check_strategy)
+    res = pipe.finish("auto(symbolic)", st, SymbolicIteration(v=v, done=done))
     res.stats["engine_choice"] = dict(_phases("symbolic"), reason=reason, **measured)
     return res
-
-
-def model_stats(game: ir.Game, *, timeout: float | None = None, max_memory: int | None = None,
-                order: str = sym_engine.DEFAULT_ORDER) -> dict:
-    """Model statistics are built symbolically (no enumeration), as every auto solve starts."""
-    out = sym_engine.model_stats(game, timeout=timeout, max_memory=max_memory, order=order)
-    out["engine_choice"] = {"build": "symbolic", "reach": "symbolic",
-                            "reason": "model statistics are counted on the decision diagrams"}
-    return out

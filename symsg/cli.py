@@ -566,7 +566,7 @@ def _preload(args) -> None:
                      "symsg.logic.spec", "symsg.logic.dfa", "symsg.model.build",
                      "symsg.io.strategy_file"):
             importlib.import_module(name)
-        api.engine_module(getattr(args, "engine", api.DEFAULT_ENGINE))
+        api.get_engine(getattr(args, "engine", api.DEFAULT_ENGINE))
 
 
 def _limit_report(e: ResourceLimit, phase: str | None, want_json: bool) -> None:

@@ -16,7 +16,7 @@ from scaling import pickplace_game
 from games import wide_games
 
 from symsg import explicit
-from symsg.symbolic import engine, iteration, qualitative, qvalues
+from symsg.symbolic import engine, iteration, qualitative, qvalues, stages
 
 MODES = ("chained", "gauss-seidel")
 
@@ -24,7 +24,7 @@ MODES = ("chained", "gauss-seidel")
 def _stage(game, objective):
     """Context, maximiser, maybe states and the start v0 of a probability objective."""
     ctx, _ = engine.build(game)
-    maxer, reacher, _ = engine.ROLES[objective]
+    maxer, reacher, _ = stages.ROLES[objective]
     target = ctx.reach & ctx.accepting
     attr, _ = qualitative.attractor(ctx, ctx.guards, reacher, target)
     fin = qualitative.almost_sure(ctx, ctx.guards, reacher, target, start=attr)[0]

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symsg.model.ir import HUMAN, ROBOT, Game
-from symsg.model.solution import Result, check_objective
+from symsg.model.solution import Limits, Result, SolveOptions, check_objective
 from symsg.explicit.iteration import (cost_iteration, interval_iteration, sub_game,
                                       value_iteration, zero_cost_end_components)
 from symsg.explicit.qualitative import GraphIndex, almost_sure, attractor, prob1
@@ -155,60 +155,72 @@ def build(game: Game, *, timeout: float | None = None,
     return product
 
 
-def model_stats(game: Game, *, timeout: float | None = None,
-                max_memory: int | None = None) -> dict:
-    """Explore only: sizes of the reachable game and product, and per-phase times."""
-    product = build(game, timeout=timeout, max_memory=max_memory)
-    stats = _stats(product.game_graph, product)
-    stats["time_s"] = {"build": product.time_s["build"], "reach": product.time_s["reach"]}
-    return stats
+class ExplicitEngine:
+    """The engine contract (:class:`~symsg.model.solution.Engine`) on the enumerated product."""
+
+    name = "explicit"
+
+    def model_stats(self, game: Game, limits: Limits) -> dict:
+        """Explore only: sizes of the reachable game and product, and per-phase times."""
+        product = build(game, timeout=limits.timeout, max_memory=limits.max_memory)
+        stats = _stats(product.game_graph, product)
+        stats["time_s"] = {"build": product.time_s["build"], "reach": product.time_s["reach"]}
+        return stats
+
+    def solve(self, game: Game, objective: str, options: SolveOptions) -> Result:
+        """Solve ``game`` explicitly (see the module docstring)."""
+        obj = check_objective(objective)
+        o = options
+        deadline = _deadline(o.timeout)
+        graph = build_game_graph(game, deadline=deadline, max_memory=o.max_memory)
+        product = build_product(graph, deadline=deadline, max_memory=o.max_memory)
+        sol = solve_product(product, obj, epsilon=o.epsilon, sound=o.sound, deadline=deadline,
+                            max_iterations=o.max_iterations)
+        init = product.initial
+        lo, up = float(sol.lower[init]), float(sol.upper[init])
+        if o.sound and not sol.decided:
+            value = (lo + up) / 2 if np.isfinite(lo) and np.isfinite(up) else up
+        else:
+            value = lo
+            up = lo
+        time_s = {"build": graph.time_s["build"], "reach": product.time_s["reach"], **sol.time_s}
+        stats = _stats(graph, product)
+        stats.update(sol.counts)
+        stats["iterations"] = sol.iterations
+        if o.check_strategy and sol.choice is not None:
+            t = time.perf_counter()
+            fixed = solve_product(restrict_to(product, robot=sol.choice), obj, epsilon=o.epsilon,
+                                  sound=True, deadline=deadline, max_iterations=o.max_iterations,
+                                  strategies=False)
+            s_lo, s_up = float(fixed.lower[init]), float(fixed.upper[init])
+            if fixed.decided:
+                s_up = s_lo
+            stats.update(strategy_value=(s_lo + s_up) / 2 if np.isfinite(s_up) else s_up,
+                         strategy_bounds=[s_lo, s_up], strategy_certified=fixed.certified)
+            time_s["check"] = time.perf_counter() - t
+        stats["time_s"] = time_s
+        values = _state_values(product, sol, o.sound)
+        log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, value, lo, up,
+                 sol.iterations)
+        return Result(value=value, lower=lo, upper=up, objective=obj, engine=self.name,
+                      certified=sol.certified, iterations=sol.iterations, stats=stats,
+                      time_s=time_s,
+                      strategy=ExplicitStrategy(product, ROBOT, sol.choice),
+                      counter_strategy=ExplicitStrategy(product, HUMAN, sol.choice),
+                      values=values)
 
 
-def solve(game: Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
-          timeout: float | None = None, max_memory: int | None = None,
-          max_iterations: int = 1_000_000, check_strategy: bool = False) -> Result:
-    """Solve ``game`` explicitly (see the module docstring); returns a ``Result``.
+ENGINE = ExplicitEngine()
 
-    ``check_strategy``: also the value of the game with the robot fixed to its strategy,
-    by sound iteration (``stats["strategy_value"]``, ``"strategy_bounds"``)."""
-    obj = check_objective(objective)
-    deadline = _deadline(timeout)
-    graph = build_game_graph(game, deadline=deadline, max_memory=max_memory)
-    product = build_product(graph, deadline=deadline, max_memory=max_memory)
-    sol = solve_product(product, obj, epsilon=epsilon, sound=sound, deadline=deadline,
-                        max_iterations=max_iterations)
-    init = product.initial
-    lo, up = float(sol.lower[init]), float(sol.upper[init])
-    if sound and not sol.decided:
-        value = (lo + up) / 2 if np.isfinite(lo) and np.isfinite(up) else up
-    else:
-        value = lo
-        up = lo
-    time_s = {"build": graph.time_s["build"], "reach": product.time_s["reach"], **sol.time_s}
-    stats = _stats(graph, product)
-    stats.update(sol.counts)
-    stats["iterations"] = sol.iterations
-    if check_strategy and sol.choice is not None:
-        t = time.perf_counter()
-        fixed = solve_product(restrict_to(product, robot=sol.choice), obj, epsilon=epsilon,
-                              sound=True, deadline=deadline, max_iterations=max_iterations,
-                              strategies=False)
-        s_lo, s_up = float(fixed.lower[init]), float(fixed.upper[init])
-        if fixed.decided:
-            s_up = s_lo
-        stats.update(strategy_value=(s_lo + s_up) / 2 if np.isfinite(s_up) else s_up,
-                     strategy_bounds=[s_lo, s_up], strategy_certified=fixed.certified)
-        time_s["check"] = time.perf_counter() - t
-    stats["time_s"] = time_s
-    values = _state_values(product, sol, sound)
-    log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, value, lo, up,
-             sol.iterations)
-    return Result(value=value, lower=lo, upper=up, objective=obj, engine="explicit",
-                  certified=sol.certified, iterations=sol.iterations, stats=stats,
-                  time_s=time_s,
-                  strategy=ExplicitStrategy(product, ROBOT, sol.choice),
-                  counter_strategy=ExplicitStrategy(product, HUMAN, sol.choice),
-                  values=values)
+
+def solve(game: Game, objective: str = "pmax", **options) -> Result:
+    """:data:`ENGINE`'s solve with the fields of :class:`SolveOptions` as keywords."""
+    return ENGINE.solve(game, objective, SolveOptions(**options))
+
+
+def model_stats(game: Game, **limits) -> dict:
+    """:data:`ENGINE`'s model statistics with the fields of :class:`Limits` as keywords."""
+    return ENGINE.model_stats(game, Limits(**limits))
 
 
 def _state_values(product: ProductGraph, sol: ProductSolution, sound: bool) -> ProductValues:

@@ -1,21 +1,20 @@
-"""What an engine returns: values, bounds, statistics and the robot's strategy.
+"""The engine contract: what every engine takes (:class:`SolveOptions`) and returns.
 
 Engine-neutral, so that the CLI, the exporters and the cross-check tests treat
-every engine alike. The engine interface: an engine module (``symsg.explicit``,
-``symsg.symbolic``, ``symsg.symbolic.hybrid``, ``symsg.auto``; ``symsg.api.ENGINES``)
-exposes
-
-* ``solve(game, objective, *, epsilon, sound, timeout, max_memory, max_iterations,
-  check_strategy) -> Result``: every option has the same meaning and default in every
-  engine (``check_strategy`` off; ``sound`` off at this level, on in ``Game.solve``);
-* ``model_stats(game, *, timeout, max_memory) -> dict``: states, choices, transitions,
-  deadlocks and product states of the reachable game, without solving.
+every engine alike. An engine is an object with the :class:`Engine` protocol; the
+registry ``symsg.api.ENGINES`` maps the names of ``--engine`` to them and imports
+each engine's package only when it is first used. The options are validated once,
+when a :class:`SolveOptions` is made, and mean the same in every engine.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Iterator, Protocol
+from typing import TYPE_CHECKING, Iterator, Protocol
+
+if TYPE_CHECKING:
+    from symsg.model.ir import Game
 
 OBJECTIVES = ("pmax", "pmin", "rmin", "rmax")
 DEFAULT_MAX_ITERATIONS = 1_000_000
@@ -29,15 +28,75 @@ def check_objective(objective: str) -> str:
     return obj
 
 
-def check_solve_options(epsilon: float, max_iterations: int) -> None:
-    """``epsilon`` a finite number in (0, 1), ``max_iterations`` a positive integer."""
-    from symsg.errors import InputError
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and not math.isnan(x)
 
-    if not isinstance(epsilon, (int, float)) or not 0.0 < float(epsilon) < 1.0:
-        raise InputError(f"epsilon must be a number in (0, 1), not {epsilon!r}")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) \
-            or max_iterations < 1:
-        raise InputError(f"max_iterations must be a positive integer, not {max_iterations!r}")
+
+@dataclass(frozen=True)
+class Limits:
+    """The resources a run may use: ``timeout`` seconds of wall time, ``max_memory`` bytes
+    (None: no limit of the engine's own; the symbolic engines then cap the decision
+    diagrams at most of the machine's memory)."""
+
+    timeout: float | None = None
+    max_memory: int | None = None
+
+    def __post_init__(self) -> None:
+        from symsg.errors import InputError
+
+        if self.timeout is not None and not _is_number(self.timeout):
+            raise InputError(f"timeout must be a number of seconds, not {self.timeout!r}")
+        if self.max_memory is not None and (isinstance(self.max_memory, bool)
+                                            or not isinstance(self.max_memory, int)):
+            raise InputError(f"max_memory must be a number of bytes, not {self.max_memory!r}")
+
+
+@dataclass(frozen=True)
+class SolveOptions(Limits):
+    """How to solve, the same in every engine.
+
+    ``epsilon``: the precision, a number in (0, 1) (absolute for probabilities, relative
+    above 1 for costs). ``sound``: certified bounds (interval iteration, or iteration
+    down from a proper strategy for costs) rather than plain value iteration; off
+    here, on in ``symsg.api.Game.solve``. ``max_iterations``: a positive integer.
+    ``check_strategy``: also solve the game with the robot fixed to its strategy, by
+    sound iteration (``stats["strategy_value"]``, ``"strategy_bounds"``,
+    ``"strategy_certified"``).
+    """
+
+    epsilon: float = 1e-6
+    sound: bool = False
+    max_iterations: int = DEFAULT_MAX_ITERATIONS
+    check_strategy: bool = False
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        from symsg.errors import InputError
+
+        if not _is_number(self.epsilon) or not 0.0 < float(self.epsilon) < 1.0:
+            raise InputError(f"epsilon must be a number in (0, 1), not {self.epsilon!r}")
+        if isinstance(self.max_iterations, bool) or not isinstance(self.max_iterations, int) \
+                or self.max_iterations < 1:
+            raise InputError(f"max_iterations must be a positive integer, not "
+                             f"{self.max_iterations!r}")
+
+
+class Engine(Protocol):
+    """A solver for the IR game; every engine counts and solves the same game.
+
+    ``solve`` answers for the initial product state; the objective is one of
+    :data:`OBJECTIVES` (checked by the engine). ``model_stats`` explores without
+    solving: ``states``, ``choices``, ``transitions``, ``deadlocks`` and
+    ``product_states`` of the reachable game, plus the engine's own statistics and
+    ``time_s``. Both raise :class:`~symsg.errors.ResourceLimit` (with the bounds
+    reached in ``partial``) when a limit is hit.
+    """
+
+    name: str
+
+    def solve(self, game: "Game", objective: str, options: SolveOptions) -> "Result": ...
+
+    def model_stats(self, game: "Game", limits: Limits) -> dict: ...
 
 
 class Strategy(Protocol):

@@ -6,7 +6,7 @@ PRISM: a hybrid approach", TACAS 2002); PRISM-games has no such engine for
 games. Here the split is by state rather than by data structure:
 
 1. the symbolic engine builds the model, the reachable product and the game
-   Prob0/Prob1 sets (:mod:`symsg.symbolic.engine`, ``qualitative``), which
+   Prob0/Prob1 sets (:mod:`symsg.symbolic.stages`, ``qualitative``), which
    decide most of the state space on the paper's models and never enumerate it;
 2. only the undecided ("maybe") product states are enumerated, by expanding
    the maybe-set ADD level by level into a sorted array of mixed-radix codes
@@ -23,8 +23,10 @@ games. Here the split is by state rather than by data structure:
    and its strategy extraction (progress ranks) gives the maybe states' choices;
    decided states use the symbolic strategy (:class:`HybridStrategy`).
 
-:class:`Pipeline` holds the shared stages so that :mod:`symsg.auto` can start
-symbolically and decide, after measuring, which engine finishes.
+The stages before and after the explicit iteration are the symbolic pipeline's
+(:mod:`symsg.symbolic.pipeline`); :class:`HybridIteration` is the finish that
+enumerates, so that :mod:`symsg.auto` can start symbolically and decide, after
+measuring, which engine finishes.
 """
 
 from __future__ import annotations
@@ -38,19 +40,20 @@ from typing import Iterator
 import numpy as np
 
 from symsg.dd import arrays
-from symsg.errors import MemoryLimit, ModelError, ResourceLimit
+from symsg.errors import MemoryLimit, ModelError
 from symsg.explicit.iteration import (cost_iteration, interval_iteration, sub_game,
                                       value_iteration, zero_cost_end_components)
 from symsg.explicit.qualitative import GraphIndex
 from symsg.explicit.statespace import compile_outcome, compile_expr, decode, expand
 from symsg.explicit.strategy import extract as explicit_extract
 from symsg.model import ir
-from symsg.model.solution import Result, StateValues, check_objective
+from symsg.model.solution import Limits, Result, SolveOptions, StateValues
 
-from . import engine as sym_engine
-from .engine import Stage
-from . import iteration, reach, strategy
 from .context import Context
+from .engine import SymbolicEngine
+from .pipeline import Decided, Pipeline
+from .product import DEFAULT_ORDER, default_max_memory
+from .stages import Bounds, Stage
 from .values import AddValues, dd_evaluate
 
 log = logging.getLogger(__name__)
@@ -69,211 +72,83 @@ def available_memory() -> int:
                     return int(line.split()[1]) * 1024
     except OSError:  # pragma: no cover
         pass
-    return sym_engine.default_max_memory()
+    return default_max_memory()
 
 
-class Pipeline:
-    """One solve: the symbolic context, phase times, statistics and limits."""
+def estimate_bytes(pipe: Pipeline, num_maybe: int) -> int:
+    """Arrays the hybrid stage would allocate for ``num_maybe`` states (an estimate from
+    the game's transitions per state)."""
+    per_state = pipe.stats["transitions"] / max(1, pipe.stats["states"])
+    return int(num_maybe * (BYTES_PER_STATE + BYTES_PER_TRANSITION * per_state))
 
-    def __init__(self, game: ir.Game, objective: str, *, timeout: float | None,
-                 max_memory: int | None, order: str = sym_engine.DEFAULT_ORDER):
-        self.game = game
-        self.objective = check_objective(objective)
-        self.max_memory = max_memory
-        self.deadline = None if timeout is None else time.monotonic() + timeout
-        self.ctx, self.times = sym_engine.build(game, order=order, timeout=timeout,
-                                                max_memory=max_memory)
-        self.stats = reach.counts(self.ctx)
-        self.stats.update(sym_engine._structure_stats(self.ctx))
-        self.stages = self.stats["dd_nodes"]
-        self.partial: dict = {}
-        self._sweep = None            # the probe's iteration.Sweeps, built on first use
 
-    # ------------------------------------------------------------ phases
-    def _timed(self, phase: str, fn, *args, **kw):
-        t0 = time.perf_counter()
-        r = fn(*args, **kw)
-        self.times[phase] = self.times.get(phase, 0.0) + time.perf_counter() - t0
-        return r
+class HybridIteration:
+    """The hybrid finish (a :class:`~symsg.symbolic.pipeline.Finish`): enumerate the maybe
+    states, iterate explicitly, combine the explicit and symbolic strategies.
 
-    def qualitative(self) -> Stage:
-        """Prob0 then Prob1 for the objective's reacher: the symbolic engine's stage."""
-        st = sym_engine.stage(self.ctx, self.ctx.guards, self.objective, self.times,
-                              self.stages)
-        accepting_now = (self.ctx.initial & st.target) != self.ctx.enc.zero
-        if st.reward and st.decided is None and accepting_now:
-            st.decided = 0.0        # accepting at once: nothing to pay, nothing to enumerate
-        return st
+    ``start``: a symbolic iterate (ADD, a lower bound after ``done`` iterations from
+    ``Stage.v0``) to start the explicit iteration from.
+    """
 
-    def maybe_count(self, st: Stage) -> int:
-        enc = self.ctx.enc
-        return int(round(st.maybe.count_minterms(len(enc.state_bits) + len(enc.qbits))))
+    def __init__(self, start=None, done: int = 0):
+        self.start = start
+        self.done = done
+        self.space = self.local = self.sol = self.choice = None
+        self.init = 0
 
-    def estimate_bytes(self, num_maybe: int) -> int:
-        """Arrays the hybrid stage would allocate for ``num_maybe`` states (an estimate from
-        the game's transitions per state)."""
-        per_state = self.stats["transitions"] / max(1, self.stats["states"])
-        return int(num_maybe * (BYTES_PER_STATE + BYTES_PER_TRANSITION * per_state))
-
-    # ------------------------------------------------------------ symbolic finishes
-    def _symbolic_strategies(self, st: Stage, v, guards, region, progress=None, tol=1e-9):
-        ctx = self.ctx
-        choice = strategy.extract(ctx, v, guards, st.maxer, st.reacher, st.reward, st.target,
-                                  region, tol=tol, progress=progress, spoil=st.spoil)
-        robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
-        human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
-        return robot, human, choice
-
-    def _symbolic_check(self, choice, epsilon: float, max_iterations: int) -> None:
-        t0 = time.perf_counter()
-        self.stats.update(sym_engine.check_robot_strategy(self.ctx, choice[ir.ROBOT],
-                                                          self.objective, epsilon,
-                                                          max_iterations))
-        self.times["check"] = self.times.get("check", 0.0) + time.perf_counter() - t0
-
-    def _result(self, engine: str, value, lower, upper, certified, iterations, robot, human,
-                values=None):
-        self.stats["iterations"] = iterations
-        self.stats["manager"] = self.ctx.m.stats()
-        self.stats["decided_by"] = "qualitative" if iterations == 0 else "iteration"
-        log.info("%s %s: value %.6g [%s, %s], %d iterations, times %s", engine, self.objective,
-                 value, lower, upper, iterations,
-                 {k: round(v, 3) for k, v in self.times.items()})
-        return Result(value=value, lower=lower, upper=upper, objective=self.objective,
-                      engine=engine, certified=certified, iterations=iterations,
-                      stats=self.stats, time_s=self.times, strategy=robot,
-                      counter_strategy=human, values=values)
-
-    def finish_decided(self, st: Stage, engine: str, *, epsilon: float = 1e-6,
-                       max_iterations: int = 1_000_000, check_strategy: bool = False) -> Result:
-        """The initial state was decided by Prob0/Prob1: symbolic strategies, no iteration."""
-        t0 = time.perf_counter()
-        robot, human, choice = self._symbolic_strategies(st, st.v_decided, self.ctx.guards,
-                                                         st.region_decided, st.progress)
-        self.times["strategy"] = time.perf_counter() - t0
-        self.stages["strategy"] = robot.node_count
-        if check_strategy:
-            self._symbolic_check(choice, epsilon, max_iterations)
-        v = st.decided
-        values = AddValues(self.ctx, st.v_decided, st.v_decided,
-                           sym_engine.decided_known(self.ctx, st), True)
-        return self._result(engine, v, v, v, True, 0, robot, human, values)
-
-    def symbolic_iterate(self, st: Stage, v, iterations: int, *, epsilon: float,
-                         max_iterations: int):
-        """Plain symbolic iteration from ``v`` for at most ``iterations`` sweeps (the
-        chained sweeps the symbolic engine runs): returns (value ADD, sweeps done,
-        converged, node count per sweep)."""
-        ctx = self.ctx
-        if self._sweep is None:
-            self._sweep = iteration.Sweeps(ctx, st.maybe, st.guards, st.maxer, st.reward)
-        nodes: list[int] = []
-        t0 = time.perf_counter()
-        done = 0
-        converged = False
-        while done < min(iterations, max_iterations):
-            done += 1
-            ctx.check_time("iterate", {"lower": ctx.value_at_initial(v), "iterations": done})
-            new = self._sweep(v)
-            nodes.append(new.node_count())
-            if new.equal_sup_norm(v, epsilon):
-                v, converged = new, True
-                break
-            iteration.refine_grid(ctx, self._sweep, v, new)   # approximate, as the engine's
-            v = new
-        self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
-        return v, done, converged, nodes
-
-    def finish_symbolic(self, st: Stage, engine: str, *, v=None, done: int = 0,
-                        epsilon: float, sound: bool, max_iterations: int,
-                        check_strategy: bool = False) -> Result:
-        """Symbolic iteration (from ``v`` after ``done`` probe iterations), then strategies."""
-        ctx = self.ctx
-        v = st.v0 if v is None else v
-        t0 = time.perf_counter()
-        lower, upper, it, cert, follow = sym_engine.iterate_stage(
-            ctx, st, v, epsilon=epsilon, sound=sound, max_iterations=max_iterations - done,
-            sweeps="chained")
-        self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
-        self.stages["value"] = lower.node_count()
-        lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-        self.partial = {"lower": lo, "upper": up, "iterations": it + done}
-        t0 = time.perf_counter()
-        tol = sym_engine.strategy_tolerance(st.reward, epsilon)
-        robot, human, choice = self._symbolic_strategies(st, follow, st.guards, st.region,
-                                                         tol=tol)
-        self.times["strategy"] = time.perf_counter() - t0
-        self.stages["strategy"] = robot.node_count
-        if check_strategy:
-            self._symbolic_check(choice, epsilon, max_iterations)
-        value = 0.5 * (lo + up) if sound else lo
-        values = AddValues(ctx, lower, upper if sound else lower, ctx.enc.one, cert)
-        return self._result(engine, value, lo, up if sound else lo, cert, it + done, robot, human,
-                            values)
-
-    # ------------------------------------------------------------ the hybrid finish
-    def finish_hybrid(self, st: Stage, engine: str, *, epsilon: float, sound: bool,
-                      max_iterations: int, check_strategy: bool = False, start=None,
-                      done: int = 0) -> Result:
-        """Enumerate the maybe states, iterate explicitly, combine the strategies.
-
-        ``start``: a symbolic iterate (ADD, a lower bound after ``done`` iterations from
-        ``st.v0``) to start the explicit iteration from.
-        """
-        num = self.maybe_count(st)
-        need = self.estimate_bytes(num)
-        limit = self.max_memory if self.max_memory is not None else available_memory()
+    def iterate(self, pipe: Pipeline, st: Stage) -> Bounds:
+        o = pipe.options
+        num = pipe.maybe_count(st)
+        need = estimate_bytes(pipe, num)
+        limit = o.max_memory if o.max_memory is not None else available_memory()
         if need > limit:
             raise MemoryLimit(f"the hybrid engine needs ~{need >> 20} MiB for {num} undecided "
                               f"states, over the limit of {limit >> 20} MiB",
-                              partial=self.partial)
+                              partial=pipe.partial)
         t0 = time.perf_counter()
-        space = MaybeSpace.from_add(self.ctx, st.maybe)
-        self.times["enumerate"] = time.perf_counter() - t0
+        self.space = space = MaybeSpace.from_add(pipe.ctx, st.maybe)
+        pipe.times["enumerate"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        local = build_local(self.ctx, st, space, deadline=self.deadline,
-                            max_memory=limit)
-        self.times["matrix"] = time.perf_counter() - t0
-        init = space.index_of_code(space.initial_code)
-        x_start = None
-        if start is not None:
-            x_start = space.evaluate(self.ctx, start)
+        self.local = build_local(pipe.ctx, st, space, deadline=pipe.deadline, max_memory=limit)
+        pipe.times["matrix"] = time.perf_counter() - t0
+        self.init = space.index_of_code(space.initial_code)
+        x_start = None if self.start is None else space.evaluate(pipe.ctx, self.start)
         t0 = time.perf_counter()
-        sol = solve_local(local, st, epsilon=epsilon, sound=sound, deadline=self.deadline,
-                          max_iterations=max(1, max_iterations - done), init=init,
-                          x_start=x_start)
-        self.times["iterate"] = self.times.get("iterate", 0.0) + time.perf_counter() - t0
-        lo, up = float(sol.lower[init]), float(sol.upper[init])
-        self.partial = {"lower": lo, "upper": up, "iterations": sol.iterations + done}
-        t0 = time.perf_counter()
-        choice = local_strategy(local, st, sol.lower, epsilon)
-        srobot, shuman, _ = self._symbolic_strategies(st, st.v_decided, self.ctx.guards,
-                                                      st.region_decided, st.progress)
-        robot = HybridStrategy(self.game, srobot, space, local, choice, ir.ROBOT)
-        human = HybridStrategy(self.game, shuman, space, local, choice, ir.HUMAN)
-        self.times["strategy"] = time.perf_counter() - t0
-        self.stages["strategy"] = srobot.node_count
-        if check_strategy:
-            t0 = time.perf_counter()
-            fixed = local.restrict_player(ir.ROBOT, choice)
-            chk = solve_local(fixed, st, epsilon=epsilon, sound=True, deadline=self.deadline,
-                              max_iterations=max_iterations, init=init)
-            c_lo, c_up = float(chk.lower[init]), float(chk.upper[init])
-            self.stats.update(strategy_value=(c_lo + c_up) / 2 if np.isfinite(c_up) else c_up,
-                              strategy_bounds=[c_lo, c_up], strategy_certified=chk.certified)
-            self.times["check"] = time.perf_counter() - t0
-        self.stats.update({"maybe_states": num, "hybrid_choices": local.num_choices - 2,
-                           "hybrid_transitions": local.num_transitions - 2,
-                           "hybrid_bytes": local.nbytes()})
-        if sound:
-            value = (lo + up) / 2 if np.isfinite(lo) and np.isfinite(up) else up
-            cert = sol.certified
-        else:
-            value, up, cert = lo, lo, False
-        values = HybridValues(self.ctx, space, sol.lower, sol.upper if sound else sol.lower,
-                              st.v_decided if st.reward else st.v0, cert)
-        return self._result(engine, value, lo, up, cert, sol.iterations + done, robot, human,
-                            values)
+        self.sol = sol = solve_local(self.local, st, epsilon=o.epsilon, sound=o.sound,
+                                     deadline=pipe.deadline,
+                                     max_iterations=max(1, o.max_iterations - self.done),
+                                     init=self.init, x_start=x_start)
+        pipe.add_time("iterate", t0)
+        pipe.stats.update({"maybe_states": num, "hybrid_choices": self.local.num_choices - 2,
+                           "hybrid_transitions": self.local.num_transitions - 2,
+                           "hybrid_bytes": self.local.nbytes()})
+        lo, up = float(sol.lower[self.init]), float(sol.upper[self.init])
+        if not o.sound:
+            return Bounds(lo, lo, sol.iterations + self.done, False)
+        return Bounds(lo, up, sol.iterations + self.done, sol.certified)
+
+    def values(self, pipe: Pipeline, st: Stage) -> StateValues:
+        sound, sol = pipe.options.sound, self.sol
+        return HybridValues(pipe.ctx, self.space, sol.lower, sol.upper if sound else sol.lower,
+                            st.v_decided if st.reward else st.v0, sound and sol.certified)
+
+    def strategies(self, pipe: Pipeline, st: Stage):
+        self.choice = local_strategy(self.local, st, self.sol.lower, pipe.options.epsilon)
+        srobot, shuman, _ = Decided().strategies(pipe, st)
+        robot = HybridStrategy(pipe.game, srobot, self.space, self.local, self.choice, ir.ROBOT)
+        human = HybridStrategy(pipe.game, shuman, self.space, self.local, self.choice, ir.HUMAN)
+        return robot, human, self.choice
+
+    def check(self, pipe: Pipeline, st: Stage, robot_choice) -> dict:
+        """The undecided part re-solved explicitly with the robot fixed to its choice."""
+        o = pipe.options
+        fixed = self.local.restrict_player(ir.ROBOT, robot_choice)
+        chk = solve_local(fixed, st, epsilon=o.epsilon, sound=True, deadline=pipe.deadline,
+                          max_iterations=o.max_iterations, init=self.init)
+        b = Bounds(float(chk.lower[self.init]), float(chk.upper[self.init]), chk.iterations,
+                   chk.certified)
+        return {"strategy_value": b.value, "strategy_bounds": [b.lower, b.upper],
+                "strategy_certified": b.certified}
 
 
 # ---------------------------------------------------------------- the maybe states as arrays
@@ -671,37 +546,38 @@ class HybridValues(StateValues):
         return lo, up
 
 
-# ---------------------------------------------------------------- the engine interface
+# ---------------------------------------------------------------- the engine
 
-def model_stats(game: ir.Game, *, timeout: float | None = None, max_memory: int | None = None,
-                order: str = sym_engine.DEFAULT_ORDER) -> dict:
-    """The symbolic engine's model statistics (the hybrid engine builds the model the same way)."""
-    return sym_engine.model_stats(game, timeout=timeout, max_memory=max_memory, order=order)
+class HybridEngine:
+    """The engine contract (:class:`~symsg.model.solution.Engine`): symbolic model and
+    qualitative stage, explicit iteration on the undecided states (module docstring).
 
-
-def solve(game: ir.Game, objective: str = "pmax", *, epsilon: float = 1e-6, sound: bool = False,
-          timeout: float | None = None, max_memory: int | None = None,
-          max_iterations: int = 1_000_000, order: str = sym_engine.DEFAULT_ORDER,
-          check_strategy: bool = False) -> Result:
-    """Solve with the hybrid engine (module docstring); the engine interface of
-    ``symsg.model.solution``.
-
-    ``check_strategy`` also solves the undecided part with the robot's strategy fixed and
-    reports that value as ``stats["strategy_value"]`` (off by default: it costs about as
-    much as the iteration itself).
+    ``check_strategy`` solves the undecided part again with the robot's strategy fixed.
     """
-    objective = check_objective(objective)
-    pipe = None
-    try:
-        pipe = Pipeline(game, objective, timeout=timeout, max_memory=max_memory, order=order)
-        st = pipe.qualitative()
-        if st.decided is not None:
-            return pipe.finish_decided(st, "hybrid", epsilon=epsilon,
-                                       max_iterations=max_iterations,
-                                       check_strategy=check_strategy)
-        return pipe.finish_hybrid(st, "hybrid", epsilon=epsilon, sound=sound,
-                                  max_iterations=max_iterations, check_strategy=check_strategy)
-    except ResourceLimit as exc:
-        if not exc.partial and pipe is not None:
-            exc.partial = pipe.partial
-        raise
+
+    name = "hybrid"
+
+    def __init__(self, order: str = DEFAULT_ORDER):
+        self.order = order
+
+    def model_stats(self, game: ir.Game, limits: Limits) -> dict:
+        """The symbolic engine's model statistics (the hybrid engine builds the model the
+        same way)."""
+        return SymbolicEngine(self.order).model_stats(game, limits)
+
+    def solve(self, game: ir.Game, objective: str, options: SolveOptions) -> Result:
+        pipe = Pipeline(game, objective, options, order=self.order)
+        with pipe.bounds_on_limit():
+            st = pipe.qualitative(accepting_decides=True)
+            how = Decided() if st.decided is not None else HybridIteration()
+            return pipe.finish(self.name, st, how)
+
+
+ENGINE = HybridEngine()
+
+
+def solve(game: ir.Game, objective: str = "pmax", *, order: str = DEFAULT_ORDER,
+          **options) -> Result:
+    """:class:`HybridEngine`'s solve with the fields of :class:`SolveOptions` as keywords."""
+    return HybridEngine(order).solve(game, objective, SolveOptions(**options))
+
