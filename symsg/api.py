@@ -57,7 +57,7 @@ class LazyEngine:
 ENGINES: dict[str, LazyEngine] = {name: LazyEngine(name, module) for name, module in (
     ("symbolic", "symsg.symbolic"),
     ("explicit", "symsg.explicit"),
-    ("hybrid", "symsg.symbolic.hybrid"),
+    ("hybrid", "symsg.hybrid"),
     ("auto", "symsg.auto"),
 )}
 DEFAULT_ENGINE = "auto"

@@ -1,6 +1,6 @@
 """The automatic engine choice: every path it can take gives the explicit engine's answer.
 
-The choice itself is steered by monkeypatching the thresholds of ``symsg.auto``
+The choice itself is steered by monkeypatching the thresholds of ``symsg.auto.engine``
 (compression, step cost, memory), so that each path (decided,
 converged in the probe, symbolic after the probe, hybrid, out of memory ->
 symbolic) runs on shipped examples and on random games, and is checked
@@ -19,7 +19,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from symsg import auto, explicit
+from symsg import explicit
+from symsg.auto import engine as auto
 from games import close, ir_games
 
 ROOT = Path(__file__).resolve().parent.parent

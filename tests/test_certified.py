@@ -24,7 +24,7 @@ from symsg import auto, explicit, symbolic
 from symsg.api import Game
 from symsg.errors import IterationLimit
 from symsg.model import ir
-from symsg.symbolic import hybrid
+from symsg import hybrid
 from games import exact_value, ir_games, naive_product
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -51,5 +51,5 @@ def test_relative_links_resolve(page):
 def test_the_readme_lists_the_docs_pages():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for page in ("semantics.md", "cli.md", "domain-files.md", "strategy-format.md", "pddl.md",
-                 "ltlf.md"):
+                 "ltlf.md", "engines.md"):
         assert f"docs/{page}" in readme, page

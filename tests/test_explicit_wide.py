@@ -56,9 +56,9 @@ def test_wide_games_never_crash_the_other_engines():
     """The hybrid engine's 64-bit codes cannot number these states: it refuses them by
     name (an input error, not a crash), and auto, made to skip the explicit engine,
     finishes symbolically with the same certified value."""
-    from symsg import auto
+    from symsg.auto import engine as auto
     from symsg.errors import ModelError
-    from symsg.symbolic import hybrid
+    from symsg import hybrid
 
     wide = _chain(50)
     with pytest.raises(ModelError, match="64 bits"):

@@ -25,7 +25,7 @@ from symsg import explicit, symbolic
 from symsg.dd import Manager, arrays
 from symsg.errors import InputError
 from symsg.model import ir
-from symsg.symbolic import hybrid
+from symsg import hybrid
 from games import close, exact_value, ir_games, naive_product
 
 EXAMPLES = [("arch", "spec.ltlf"), ("deadlock", "spec.ltlf"), ("pickplace", "spec.ltlf"),

@@ -1,10 +1,11 @@
-"""The package's import graph: no cycles, and no private names across packages.
+"""The package's import graph: no cycles, layers in one direction, no private names across packages.
 
 Every ``import`` and ``from ... import`` in ``symsg/`` that runs, at module level or
 inside a function (not those under ``if TYPE_CHECKING:``), is an edge from the importing module to the imported one (a name imported
 from a package whose submodule it is counts as that submodule). Layering needs the
-graph to be acyclic; a ``_private`` name may be imported only within its own package
-(``symsg.symbolic`` from ``symsg.symbolic.*``, and so on).
+graph to be acyclic and every import to point down :data:`LAYERS`; a ``_private`` name
+may be imported only within its own package (``symsg.symbolic`` from
+``symsg.symbolic.*``, and so on).
 """
 
 from __future__ import annotations
@@ -15,6 +16,25 @@ from pathlib import Path
 import symsg
 
 PACKAGE = Path(symsg.__file__).resolve().parent
+
+#: the layers, lowest first: a package (or top-level module) imports only from layers
+#: below its own. The explicit and symbolic engines share a layer and so never import
+#: each other; the hybrid engine builds on both, the auto engine on all three.
+LAYERS = [
+    {"symsg.errors", "symsg.deps"},
+    {"symsg.resources", "symsg.progress", "symsg.limits"},
+    {"symsg.frontend"},
+    {"symsg.logic"},
+    {"symsg.model"},
+    {"symsg.dd"},
+    {"symsg.explicit", "symsg.symbolic"},
+    {"symsg.hybrid"},
+    {"symsg.auto"},
+    {"symsg.io", "symsg.simulate"},
+    {"symsg.api", "symsg"},
+    {"symsg.cli"},
+    {"symsg.__main__"},
+]
 
 
 def _modules() -> dict[str, Path]:
@@ -112,6 +132,18 @@ def _package_of(module: str) -> str:
     return ".".join(parts[:2]) if len(parts) > 2 else "symsg"
 
 
+def _unit(module: str) -> str:
+    """The layered unit of a module: its package below ``symsg``, or the top-level module."""
+    return ".".join(module.split(".")[:2])
+
+
+def _layer(unit: str) -> int:
+    for i, layer in enumerate(LAYERS):
+        if unit in layer:
+            return i
+    raise AssertionError(f"{unit} is in no layer of LAYERS")
+
+
 def test_cycle_finder_finds_a_planted_cycle():
     assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
     assert _cycle({"a": {"b"}, "b": set()}) is None
@@ -127,4 +159,16 @@ def test_no_private_names_across_packages():
     bad = [f"{src} imports {dst}.{name}" for src, dst, name in _edges(modules)
            if name is not None and name.startswith("_") and not name.startswith("__")
            and _package_of(src) != _package_of(dst if dst in modules else dst + ".x")]
+    assert not bad, bad
+
+
+def test_every_package_is_in_a_layer():
+    for module in _modules():
+        _layer(_unit(module))
+
+
+def test_imports_point_down_the_layers():
+    modules = _modules()
+    bad = sorted({f"{src} imports {dst}" for src, dst, _ in _edges(modules)
+                  if _unit(src) != _unit(dst) and _layer(_unit(dst)) >= _layer(_unit(src))})
     assert not bad, bad

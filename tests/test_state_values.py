@@ -14,7 +14,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from symsg import auto, explicit, symbolic
-from symsg.symbolic import hybrid
+from symsg import hybrid
 from games import exact_value, ir_games, naive_product
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from games import ROLES, close, naive_product, strategy_choices, values, wide_games
 from symsg.model import ir
-from symsg import auto
+from symsg.auto import engine as auto
 from symsg.explicit import solve as explicit_solve
 from symsg.symbolic import ORDERS, model_stats, solve
 
@@ -124,7 +124,7 @@ def test_spoiling_beats_a_cycle_of_infinite_choices():
     accepts. Every choice has Q-value +inf (v(s0) is +inf), but taking the first one
     everywhere accepts almost surely, at expected cost 3: the robot must play the
     spoiling choice ``stall``, and every engine's strategy must attain +inf."""
-    from symsg.symbolic import hybrid
+    from symsg import hybrid
     variables = (ir.Variable("turn", ("robot", "human"), "turn"),
                  ir.Variable("pos", ("s0", "s1", "t", "d"), "group"))
     at = lambda k: ir.conj(ir.Eq(0, 0), ir.Eq(1, k))       # noqa: E731

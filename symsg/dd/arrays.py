@@ -1,6 +1,6 @@
 """Export an ADD to flat numpy node arrays, and evaluate or enumerate it vectorised.
 
-The hybrid engine (:mod:`symsg.symbolic.hybrid`) keeps the model symbolic and
+The hybrid engine (:mod:`symsg.hybrid`) keeps the model symbolic and
 the numerical vectors explicit, as PRISM's hybrid engine does (Parker, "Implementation
 of symbolic model checking for probabilistic systems", PhD thesis, 2002, ch. 6).
 It needs two things from a decision diagram, each for a whole batch of states

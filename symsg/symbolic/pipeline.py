@@ -12,7 +12,7 @@ stage, the strategies of both players, the optional strategy check and the
 * :class:`SymbolicIteration`: ADD iteration on the undecided states
   (``stages.iterate_stage``), symbolic strategies;
 * the hybrid engine's explicit iteration on the enumerated undecided states
-  (``symsg.symbolic.hybrid``).
+  (:mod:`symsg.hybrid`).
 
 A finish's ``iterate`` returns the :class:`~symsg.symbolic.stages.Bounds` at the
 initial state, ``values`` every state's (``Result.values``), ``strategies`` the

@@ -1,4 +1,4 @@
-"""Automatic engine choice: explicit, symbolic or hybrid, per model and per phase.
+"""The auto engine's choice: explicit, symbolic or hybrid, per model and per phase.
 
 Small models go to the explicit engine: when the product of the variables' domains
 and the automaton's states (a bound on the product's states, known before anything
@@ -48,7 +48,8 @@ from symsg.errors import MemoryLimit
 from symsg.model import ir
 from symsg.model.solution import Limits, Result, SolveOptions, check_objective
 from symsg.symbolic.engine import SymbolicEngine
-from symsg.symbolic.hybrid import HybridIteration, available_memory, estimate_bytes, fits_in_codes
+from symsg.hybrid.engine import HybridIteration, available_memory, estimate_bytes
+from symsg.hybrid.space import fits_in_codes
 from symsg.symbolic.pipeline import Decided, Pipeline, SymbolicIteration
 from symsg.symbolic.product import DEFAULT_ORDER
 
