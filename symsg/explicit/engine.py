@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symsg.model.ir import HUMAN, ROBOT, Game
-from symsg.model.solution import Limits, Result, SolveOptions, check_objective
+from symsg.model.solution import Bounds, Limits, Result, SolveOptions, check_objective
 from symsg.explicit.iteration import (cost_iteration, interval_iteration, sub_game,
                                       value_iteration, zero_cost_end_components)
 from symsg.explicit.qualitative import GraphIndex, almost_sure, attractor, prob1
@@ -177,12 +177,9 @@ class ExplicitEngine:
         sol = solve_product(product, obj, epsilon=o.epsilon, sound=o.sound, deadline=deadline,
                             max_iterations=o.max_iterations)
         init = product.initial
-        lo, up = float(sol.lower[init]), float(sol.upper[init])
-        if o.sound and not sol.decided:
-            value = (lo + up) / 2 if np.isfinite(lo) and np.isfinite(up) else up
-        else:
-            value = lo
-            up = lo
+        lo = float(sol.lower[init])
+        up = float(sol.upper[init]) if o.sound and not sol.decided else lo
+        answer = Bounds(lo, up, sol.iterations, sol.certified)
         time_s = {"build": graph.time_s["build"], "reach": product.time_s["reach"], **sol.time_s}
         stats = _stats(graph, product)
         stats.update(sol.counts)
@@ -192,17 +189,16 @@ class ExplicitEngine:
             fixed = solve_product(restrict_to(product, robot=sol.choice), obj, epsilon=o.epsilon,
                                   sound=True, deadline=deadline, max_iterations=o.max_iterations,
                                   strategies=False)
-            s_lo, s_up = float(fixed.lower[init]), float(fixed.upper[init])
-            if fixed.decided:
-                s_up = s_lo
-            stats.update(strategy_value=(s_lo + s_up) / 2 if np.isfinite(s_up) else s_up,
-                         strategy_bounds=[s_lo, s_up], strategy_certified=fixed.certified)
+            s_lo = float(fixed.lower[init])
+            s_up = s_lo if fixed.decided else float(fixed.upper[init])
+            stats.update(Bounds(s_lo, s_up, fixed.iterations, fixed.certified)
+                         .as_strategy_check())
             time_s["check"] = time.perf_counter() - t
         stats["time_s"] = time_s
         values = _state_values(product, sol, o.sound)
-        log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, value, lo, up,
-                 sol.iterations)
-        return Result(value=value, lower=lo, upper=up, objective=obj, engine=self.name,
+        log.info("explicit %s: value %.9g [%.9g, %.9g], %d iterations", obj, answer.value, lo,
+                 up, sol.iterations)
+        return Result(value=answer.value, lower=lo, upper=up, objective=obj, engine=self.name,
                       certified=sol.certified, iterations=sol.iterations, stats=stats,
                       time_s=time_s,
                       strategy=ExplicitStrategy(product, ROBOT, sol.choice),

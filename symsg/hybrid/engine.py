@@ -6,11 +6,11 @@ import time
 
 from symsg.errors import MemoryLimit
 from symsg.model import ir
-from symsg.model.solution import Limits, Result, SolveOptions, StateValues
+from symsg.model.solution import Bounds, Limits, Result, SolveOptions, StateValues
 from symsg.symbolic.engine import SymbolicEngine
 from symsg.symbolic.pipeline import Decided, Pipeline
 from symsg.symbolic.product import DEFAULT_ORDER, default_max_memory
-from symsg.symbolic.stages import Bounds, Stage
+from symsg.symbolic.stages import Stage
 
 from .local import build_local, local_strategy, solve_local
 from .space import MaybeSpace
@@ -102,10 +102,8 @@ class HybridIteration:
         fixed = self.local.restrict_player(ir.ROBOT, robot_choice)
         chk = solve_local(fixed, st, epsilon=o.epsilon, sound=True, deadline=pipe.deadline,
                           max_iterations=o.max_iterations, init=self.init)
-        b = Bounds(float(chk.lower[self.init]), float(chk.upper[self.init]), chk.iterations,
-                   chk.certified)
-        return {"strategy_value": b.value, "strategy_bounds": [b.lower, b.upper],
-                "strategy_certified": b.certified}
+        return Bounds(float(chk.lower[self.init]), float(chk.upper[self.init]), chk.iterations,
+                      chk.certified).as_strategy_check()
 
 
 class HybridEngine:

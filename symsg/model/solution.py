@@ -99,6 +99,37 @@ class Engine(Protocol):
     def model_stats(self, game: "Game", limits: Limits) -> dict: ...
 
 
+@dataclass(frozen=True)
+class Bounds:
+    """The numerical answer at the initial state: ``[lower, upper]`` after ``iterations``.
+
+    ``value`` is the midpoint (``upper`` when a bound is infinite). Plain value
+    iteration reports its iterate as both bounds, uncertified.
+    """
+
+    lower: float
+    upper: float
+    iterations: int
+    certified: bool
+
+    @classmethod
+    def exact(cls, value: float) -> "Bounds":
+        """A value decided by the qualitative stage: no iteration, certified."""
+        return cls(value, value, 0, True)
+
+    def as_strategy_check(self) -> dict:
+        """These bounds as the statistics of a strategy check (``check_strategy``)."""
+        return {"strategy_value": self.value, "strategy_bounds": [self.lower, self.upper],
+                "strategy_certified": self.certified}
+
+    @property
+    def value(self) -> float:
+        if self.lower == self.upper:
+            return self.lower
+        return (self.lower + self.upper) / 2 if math.isfinite(self.lower + self.upper) \
+            else self.upper
+
+
 class Strategy(Protocol):
     """A memoryless strategy on the product (game state, automaton state).
 

@@ -29,11 +29,11 @@ from typing import Protocol
 
 from symsg.errors import MemoryLimit, ResourceLimit
 from symsg.model import ir
-from symsg.model.solution import Result, SolveOptions, StateValues, check_objective
+from symsg.model.solution import Bounds, Result, SolveOptions, StateValues, check_objective
 
 from . import iteration, reach, strategy
 from .product import DEFAULT_ORDER, build, structure_stats
-from .stages import (Bounds, Stage, check_robot_strategy, decided_known, iterate_stage, stage,
+from .stages import (Stage, check_robot_strategy, decided_known, iterate_stage, stage,
                      strategy_tolerance)
 from .values import AddValues
 

@@ -29,6 +29,7 @@ import time
 from dataclasses import dataclass, field
 
 from symsg.model import ir
+from symsg.model.solution import Bounds
 
 from . import iteration, qualitative, strategy
 from .context import Context
@@ -41,32 +42,6 @@ ROLES = {  # objective -> (maximiser, reacher, expected cost?)
     "rmin": (ir.HUMAN, ir.ROBOT, True),
     "rmax": (ir.ROBOT, ir.HUMAN, True),
 }
-
-@dataclass(frozen=True)
-class Bounds:
-    """The numerical answer at the initial state: ``[lower, upper]`` after ``iterations``.
-
-    ``value`` is the midpoint (``upper`` when a bound is infinite). Plain value
-    iteration reports its iterate as both bounds, uncertified.
-    """
-
-    lower: float
-    upper: float
-    iterations: int
-    certified: bool
-
-    @classmethod
-    def exact(cls, value: float) -> "Bounds":
-        """A value decided by the qualitative stage: no iteration, certified."""
-        return cls(value, value, 0, True)
-
-    @property
-    def value(self) -> float:
-        if self.lower == self.upper:
-            return self.lower
-        return (self.lower + self.upper) / 2 if math.isfinite(self.lower + self.upper) \
-            else self.upper
-
 
 @dataclass
 class Iterated:
@@ -275,5 +250,4 @@ def check_robot_strategy(ctx: Context, robot_choice, objective: str, epsilon: fl
     else:
         b = iterate_stage(ctx, st, st.v0, epsilon=epsilon, sound=True,
                           max_iterations=max_iterations).bounds(ctx, True)
-    return {"strategy_value": b.value, "strategy_bounds": [b.lower, b.upper],
-            "strategy_certified": b.certified}
+    return b.as_strategy_check()
