@@ -138,9 +138,9 @@ class Pipeline:
         """Both players' symbolic strategies from the values ``v`` (progress rule for the
         reacher inside ``region``): ``(robot, human, choice ADDs by player)``."""
         ctx = self.ctx
-        choice = strategy.extract(ctx, v, guards, st.maxer, st.reacher, st.reward, st.target,
-                                  region, tol=strategy_tolerance(st.reward, self.options.epsilon),
-                                  progress=progress, spoil=st.spoil)
+        choice = strategy.extract(ctx, st, v, guards, region,
+                                  tol=strategy_tolerance(st.reward, self.options.epsilon),
+                                  progress=progress)
         robot = strategy.resolve(ctx, ir.ROBOT, choice[ir.ROBOT])
         human = strategy.resolve(ctx, ir.HUMAN, choice[ir.HUMAN])
         self.stages["strategy"] = robot.node_count

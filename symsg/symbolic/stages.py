@@ -186,8 +186,8 @@ def _near_optimal_proper(ctx: Context, st: Stage, v, epsilon: float, max_iterati
     can be far above the value and slow to compute."""
     lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer, True,
                                              epsilon, max_iterations, sweeps=sweeps)
-    choice = strategy.extract(ctx, lower, st.guards, st.maxer, st.reacher, True, st.target,
-                              st.fin, tol=strategy_tolerance(True, epsilon))[st.reacher]
+    choice = strategy.extract(ctx, st, lower, st.guards, st.fin,
+                              tol=strategy_tolerance(True, epsilon))[st.reacher]
     fixed = strategy.restricted_guards(ctx, st.guards, st.reacher, choice)
     sure, _ = qualitative.almost_sure(ctx, fixed, st.reacher, st.target)
     if (st.maybe & ~sure) == ctx.enc.zero:

@@ -25,13 +25,16 @@ for large models keep the ADD (``add``) and query it with ``action``.
 from __future__ import annotations
 
 import logging
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 from symsg.model import ir
 
 from . import qualitative
 from .context import Context
 from .qvalues import optimal
+
+if TYPE_CHECKING:
+    from .stages import Stage
 
 log = logging.getLogger(__name__)
 
@@ -91,17 +94,18 @@ def _first(ctx: Context, states, cond_of) -> object:
     return choice, rem
 
 
-def extract(ctx: Context, v, guards, maxer: int, reacher: int, reward: bool, target, region,
-            tol: float = 1e-9, progress=None, spoil=None):
-    """Choice ADDs for both players: the reacher's with the progress rule (module docstring).
+def extract(ctx: Context, st: "Stage", v, guards, region, tol: float = 1e-9, progress=None):
+    """Choice ADDs for both players from the values ``v``: the reacher's (``st.reacher``)
+    with the progress rule inside ``region`` (module docstring).
 
-    ``progress``, when given, is a progress choice ADD already computed on
-    ``region`` (``qualitative.almost_sure_strategy`` where the value is 1):
-    the ranks are not computed again. ``spoil`` (costs) is the other player's
-    spoiling choice ADD outside the reacher's almost-sure region, where every
-    choice has Q-value +inf and values cannot tell the one that avoids the
-    target (``qualitative.almost_sure_strategy``).
+    ``st`` gives the objective's roles, its target and, for costs, the other player's
+    spoiling choice ADD outside the reacher's almost-sure region (``st.spoil``), where
+    every choice has Q-value +inf and values cannot tell the one that avoids the target
+    (``qualitative.almost_sure_strategy``). ``progress``, when given, is a progress
+    choice ADD already computed on ``region`` (``qualitative.almost_sure_strategy`` where
+    the value is 1): the ranks are not computed again.
     """
+    maxer, reacher, reward, target, spoil = st.maxer, st.reacher, st.reward, st.target, st.spoil
     enc = ctx.enc
     opt = optimal(ctx, v, guards, maxer, reward, tol)
     live = ctx.reach & ~target
