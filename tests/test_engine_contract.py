@@ -15,6 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from symsg import api
+from symsg.auto import engine as auto_engine
 from symsg.errors import InputError
 from symsg.model import ir
 from symsg.model.semantics import initial_product
@@ -43,10 +44,19 @@ def _overlap(answers: dict) -> None:
 
 
 def _certified(game: ir.Game, objective: str) -> dict:
+    """Every registered engine's certified interval; and auto's again with its explicit
+    shortcut for small models turned off, so that it runs the symbolic pipeline."""
     options = SolveOptions(epsilon=EPS, sound=True, max_iterations=200_000)
+    runs = [(name, engine) for name, engine in api.ENGINES.items()] + [("auto-pipeline", None)]
     out = {}
-    for name, engine in api.ENGINES.items():
-        res = engine.solve(game, objective, options)
+    for name, engine in runs:
+        if engine is None:
+            with pytest.MonkeyPatch.context() as mp:
+                mp.setattr(auto_engine, "EXPLICIT_STATES", 0)
+                res = api.ENGINES["auto"].solve(game, objective, options)
+            assert not res.engine.startswith("auto(explicit"), res.engine
+        else:
+            res = engine.solve(game, objective, options)
         assert res.certified, (name, objective)
         assert res.lower <= res.value <= res.upper, (name, res.lower, res.value, res.upper)
         out[name] = (res.lower, res.upper)
