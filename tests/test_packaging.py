@@ -1,4 +1,4 @@
-"""The installed package ships every grammar and example file of the source tree."""
+"""The installed package ships every subpackage, grammar and example file of the source tree."""
 
 import importlib.resources
 from pathlib import Path
@@ -6,6 +6,17 @@ from pathlib import Path
 import symsg
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_pyproject_lists_every_subpackage():
+    import tomllib
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    listed = set(config["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts)
+             for p in (ROOT / "symsg").rglob("__init__.py")}
+    assert "symsg.symbolic" in found
+    assert not found - listed, f"not in pyproject.toml's packages: {sorted(found - listed)}"
 
 
 def test_installed_package_lists_every_grammar():
