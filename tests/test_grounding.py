@@ -12,7 +12,7 @@ from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_parser import parse_domain, parse_problem, read_domain, read_problem
 from symsg.model.build import build_game, check_init
 from symsg.model.effects import expand_effect
-from symsg.model.ground import GAdd, GAnd, GDel, GProb, GWhen, PAtom
+from symsg.model.ground_ast import GAdd, GAnd, GDel, GProb, GWhen, PAtom
 from symsg.model.grounding import instantiate, player_of
 from symsg.model.objects import make_universe
 
@@ -81,7 +81,7 @@ def test_independent_probabilistic_effects_multiply_and_remainders_are_no_change
               GProb(((Fraction(1, 5), GDel("(y)")), (Fraction(3, 10), GAdd("(y)"))))))
     got = _outcomes(e)
     x, dy, ay = ("(x)", True, A.And()), ("(y)", False, A.And()), ("(y)", True, A.And())
-    from symsg.model.ground import PTRUE
+    from symsg.model.ground_ast import PTRUE
     x, dy, ay = ("(x)", True, PTRUE), ("(y)", False, PTRUE), ("(y)", True, PTRUE)
     want = {}
     for (p1, s1), (p2, s2) in product([(Fraction(1, 10), {x}), (Fraction(9, 10), set())],

@@ -8,7 +8,7 @@ from hypothesis import assume, given, strategies as st
 from symsg.errors import SemanticError
 from symsg.model.effects import expand_effect
 from symsg.model.encoding import make_encoding
-from symsg.model.ground import GAdd, GAnd, GDel, GProb, GWhen, PAtom, PNot, holds
+from symsg.model.ground_ast import GAdd, GAnd, GDel, GProb, GWhen, PAtom, PNot, holds
 from symsg.model.invariants import MutexGroup
 from symsg.model.semantics import apply_outcome
 

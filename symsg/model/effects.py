@@ -20,7 +20,7 @@ from fractions import Fraction
 
 from symsg.errors import Span
 from symsg.frontend import pddl_ast as ast
-from symsg.model.ground import (
+from symsg.model.ground_ast import (
     PTRUE, AtomText, GAdd, GAnd, GDel, GEffect, GProb, GWhen, PFormula, pand,
 )
 

@@ -14,7 +14,7 @@ import re
 from dataclasses import dataclass, field
 
 from symsg.model.effects import Literal
-from symsg.model.ground import PAtom, PAnd, PFormula, PNot, AtomText
+from symsg.model.ground_ast import PAtom, PAnd, PFormula, PNot, AtomText
 from symsg.model.invariants import MutexGroup
 from symsg.model.ir import FALSE, TRUE, Assign, Eq, Expr, Variable, conj, disj, neg
 

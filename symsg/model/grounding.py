@@ -27,7 +27,7 @@ from fractions import Fraction
 
 from symsg.errors import SemanticError, did_you_mean
 from symsg.frontend import pddl_ast as ast
-from symsg.model.ground import (
+from symsg.model.ground_ast import (
     PFALSE, PTRUE, AtomText, GAdd, GAnd, GDel, GEffect, GNOOP, GProb, GroundAction, GWhen, PAtom,
     PFormula, atom_text, atoms_of, conditional_adds, pand, pnot, por, relaxed_holds,
     simplify_effect, split_atom, substitute,

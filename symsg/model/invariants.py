@@ -43,7 +43,7 @@ from dataclasses import dataclass
 from itertools import combinations
 
 from symsg.model.effects import GroundOutcome, Literal
-from symsg.model.ground import AtomText, GroundAction, PAtom, PFormula, conjuncts, pnot, split_atom
+from symsg.model.ground_ast import AtomText, GroundAction, PAtom, PFormula, conjuncts, pnot, split_atom
 
 log = logging.getLogger(__name__)
 

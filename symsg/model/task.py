@@ -22,7 +22,7 @@ from symsg.errors import InputError, SemanticError, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as ast
 from symsg.logic import ltlf_ast as L
 from symsg.model.encoding import Encoding
-from symsg.model.ground import AtomText, atom_text
+from symsg.model.ground_ast import AtomText, atom_text
 from symsg.model.ir import FALSE, TRUE, Automaton, Expr, conj, disj, neg
 from symsg.model.objects import Universe
 
