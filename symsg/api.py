@@ -159,7 +159,7 @@ class Problem:
 
     def build(self, engine: str = DEFAULT_ENGINE) -> "Game":
         """Ground the problem into the engine-neutral game IR, to be solved by ``engine``."""
-        from symsg.model.build import build_game
+        from symsg.model.from_pddl import build_game
 
         get_engine(engine)  # fail early on an unknown engine
         t = time.perf_counter()

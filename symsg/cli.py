@@ -563,7 +563,7 @@ def _preload(args) -> None:
         import symsg.api as api
 
         for name in ("numpy", "unicodedata", "symsg.frontend.pddl_parser", "symsg.frontend.pddl_check",
-                     "symsg.logic.spec", "symsg.logic.dfa", "symsg.model.build",
+                     "symsg.logic.spec", "symsg.logic.dfa", "symsg.model.from_pddl",
                      "symsg.io.strategy_file"):
             importlib.import_module(name)
         api.get_engine(getattr(args, "engine", api.DEFAULT_ENGINE))

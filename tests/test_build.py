@@ -10,7 +10,7 @@ from symsg.frontend.pddl_parser import parse_problem, read_domain, read_problem
 from symsg.logic.dfa import ltlf_to_dfa
 from symsg.logic.ltlf_ast import eval_prop
 from symsg.logic.spec import parse_spec, read_spec
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 from symsg.model.ir import evaluate
 from symsg.model.semantics import apply_outcome
 

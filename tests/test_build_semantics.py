@@ -166,7 +166,7 @@ from pathlib import Path
 import pytest
 
 from symsg.frontend.pddl_parser import read_domain, read_problem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 DATA = Path(__file__).parent / "data" / "model"
 EXAMPLES = Path(__file__).parent.parent / "examples"

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 import generate as GEN
 from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.logic.spec import read_spec
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "benchmarks" / "generate.py"

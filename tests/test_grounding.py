@@ -10,7 +10,7 @@ import pytest
 from symsg.errors import SemanticError
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_parser import parse_domain, parse_problem, read_domain, read_problem
-from symsg.model.build import build_game, check_init
+from symsg.model.from_pddl import build_game, check_init
 from symsg.model.effects import expand_effect
 from symsg.model.ground_ast import GAdd, GAnd, GDel, GProb, GWhen, PAtom
 from symsg.model.grounding import instantiate, player_of

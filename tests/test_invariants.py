@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from symsg.frontend.pddl_parser import parse_domain, parse_problem, read_domain, read_problem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 DATA = Path(__file__).parent / "data" / "model"
 

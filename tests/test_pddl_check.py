@@ -8,7 +8,7 @@ from hypothesis import given, strategies as st
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_check import check_domain, check_problem
 from symsg.frontend.pddl_parser import parse_domain, parse_problem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 from symsg.model.ir import HUMAN, ROBOT
 
 HEAD = "(define (domain d) (:requirements :adl :probabilistic-effects :action-costs)"

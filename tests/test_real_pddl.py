@@ -13,7 +13,7 @@ from symsg.frontend import pddl_ast as A
 from symsg.frontend.pddl_check import check_domain
 from symsg.frontend.pddl_format import format_domain
 from symsg.frontend.pddl_parser import parse_domain, parse_problem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 
 def _value(domain_text, problem_text, objective="pmax", engine="explicit"):

@@ -30,7 +30,7 @@ from symsg import explicit
 from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.logic.spec import read_spec
 from symsg.model import semantics as sem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 
 # ---------------------------------------------------------------- the reference models alone

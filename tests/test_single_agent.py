@@ -21,7 +21,7 @@ import symsg
 from symsg.api import Game, examples_dir
 from symsg.errors import SemanticError
 from symsg.frontend.pddl_parser import parse_domain, parse_problem
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 
 
 def value_iteration(initial, actions, goal, cost=None, sweeps=20000, tol=1e-13):

@@ -9,7 +9,7 @@ from symsg.errors import SemanticError
 from symsg.frontend.pddl_ast import Turns
 from symsg.frontend.pddl_parser import read_domain, read_problem
 from symsg.model import semantics
-from symsg.model.build import build_game
+from symsg.model.from_pddl import build_game
 from symsg.model.ir import HUMAN, ROBOT, evaluate
 
 DATA = Path(__file__).parent / "data" / "model"

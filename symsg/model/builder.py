@@ -1,5 +1,7 @@
 """Build a game IR directly from Python, for models that are not written in PDDL.
 
+Games written in PDDL are built by :mod:`symsg.model.from_pddl`.
+
 Example (a robot that may slip, against a human who may undo its work)::
 
     from symsg import GameBuilder

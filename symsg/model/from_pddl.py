@@ -1,4 +1,6 @@
-"""The model pipeline: PDDL domain + problem (+ LTLf spec, turn model) -> game IR.
+"""The game IR from PDDL: domain + problem (+ LTLf spec, turn model) -> game IR.
+
+Games written in Python instead are built with :mod:`symsg.model.builder`.
 
 One function shows the whole pipeline (as pyperplan does): check, type the
 objects, ground (static join, relaxed reachability), expand effects into
