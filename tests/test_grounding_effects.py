@@ -7,7 +7,7 @@ from hypothesis import assume, given, strategies as st
 
 from symsg.errors import SemanticError
 from symsg.model.effects import expand_effect
-from symsg.model.encoding import make_encoding
+from symsg.model.finite_domain import make_finite_domain
 from symsg.model.ground_ast import GAdd, GAnd, GDel, GProb, GWhen, PAtom, PNot, holds
 from symsg.model.invariants import MutexGroup
 from symsg.model.semantics import apply_outcome
@@ -65,7 +65,7 @@ def test_expansion_and_assignment_order_match_the_tree(effect, grouped):
     # encode: either three booleans, or (a),(b) as a group with <none> (valid only if at most
     # one of them is ever true: we then restrict to such states and effects)
     groups = [MutexGroup(("(a)", "(b)"), True, "ab")] if grouped else []
-    enc = make_encoding(ATOMS, groups, frozenset(), 0)
+    enc = make_finite_domain(ATOMS, groups, frozenset(), 0)
     for bits in product([False, True], repeat=3):
         s = frozenset(a for a, b in zip(ATOMS, bits) if b)
         ref = successor_dist((p, frozenset((s - d) | a)) for p, a, d in reference(effect, s))

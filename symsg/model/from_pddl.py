@@ -22,7 +22,7 @@ from fractions import Fraction
 from symsg.errors import SemanticError, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as ast
 from symsg.model.effects import expand_effect
-from symsg.model.encoding import make_encoding
+from symsg.model.finite_domain import make_finite_domain
 from symsg.model.grounding import ground_formula, instantiate, single_agent
 from symsg.model.invariants import choose_groups
 from symsg.model.ir import FALSE, PLAYERS, ROBOT, Action, Game, Outcome
@@ -121,7 +121,7 @@ def build_game(domain: ast.Domain, problem: ast.Problem, spec=None,
     lap("invariants")
 
     turn_vars = model.variables
-    enc = make_encoding(task.atoms, groups, task.static_true, len(turn_vars))
+    enc = make_finite_domain(task.atoms, groups, task.static_true, len(turn_vars))
     base: list[Action] = []
     for a, outcomes in expanded:
         merged: dict[tuple, Fraction] = {}

@@ -1,7 +1,7 @@
 """The ground AST: variable-free formulas, effects and actions, what grounding hands on.
 
 The lifted AST is :mod:`symsg.frontend.pddl_ast`; :mod:`symsg.model.grounding` makes
-this one from it and :mod:`symsg.model.encoding` turns it into the IR.
+this one from it and :mod:`symsg.model.finite_domain` turns it into the IR.
 
 Between the lifted PDDL AST and the finite-domain IR sits a propositional
 layer over ground atoms (canonical text ``"(at red l2)"``): preconditions and

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from symsg.errors import InputError, SemanticError, Warning_, did_you_mean
 from symsg.frontend import pddl_ast as ast
 from symsg.logic import ltlf_ast as L
-from symsg.model.encoding import Encoding
+from symsg.model.finite_domain import FiniteDomain
 from symsg.model.ground_ast import AtomText, atom_text
 from symsg.model.ir import FALSE, TRUE, Automaton, Expr, conj, disj, neg
 from symsg.model.objects import Universe
@@ -38,7 +38,7 @@ class Task:
 class AtomResolver:
     """Turns spec atoms into IR expressions, with diagnostics for atoms that name nothing."""
 
-    def __init__(self, domain: ast.Domain, universe: Universe, encoding: Encoding,
+    def __init__(self, domain: ast.Domain, universe: Universe, encoding: FiniteDomain,
                  possible: frozenset[AtomText], goal: Expr | None, spec=None):
         self.preds = {p.name: p for p in domain.predicates}
         self.universe = universe

@@ -1,5 +1,7 @@
 """Binary encoding of an IR game's state variables and automaton state into DD variables.
 
+The IR's variables come from PDDL atoms by :mod:`symsg.model.finite_domain`.
+
 Each IR :class:`~symsg.model.ir.Variable` of size k gets ceil(log2 k) bits
 (size 1: no bit), value ``v`` is coded in binary (most significant bit first);
 unused codes are excluded by the validity set. Every state bit has a primed

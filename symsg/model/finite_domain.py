@@ -1,5 +1,8 @@
 """The finite-domain encoding: fluent atoms -> IR variables, formulas -> IR expressions.
 
+The IR's variables in turn become decision-diagram bits in
+:mod:`symsg.symbolic.encoding` (the symbolic engine's binary encoding).
+
 A mutex group becomes one variable (kind ``"group"``) whose values are its
 atoms, plus ``<none>`` when it may be empty; every other reachable fluent atom
 is a boolean variable (kind ``"atom"``). Static atoms and unreachable atoms
@@ -26,7 +29,7 @@ def _ident(text: str) -> str:
 
 
 @dataclass(frozen=True, eq=False)
-class Encoding:
+class FiniteDomain:
     """Where each atom lives: ``loc[atom] = (variable index, value index)``."""
 
     variables: tuple[Variable, ...]
@@ -97,8 +100,8 @@ def _drop_dead(assigns: list[Assign]) -> tuple[Assign, ...]:
     return tuple(out)
 
 
-def make_encoding(atoms: tuple[AtomText, ...], groups: list[MutexGroup],
-                  static_true: frozenset[AtomText], offset: int) -> Encoding:
+def make_finite_domain(atoms: tuple[AtomText, ...], groups: list[MutexGroup],
+                  static_true: frozenset[AtomText], offset: int) -> FiniteDomain:
     """Variables for ``atoms`` (groups, then booleans, in the order of their first atom)."""
     rank = {a: i for i, a in enumerate(atoms)}
     grouped = {a for g in groups for a in g.atoms}
@@ -134,4 +137,4 @@ def make_encoding(atoms: tuple[AtomText, ...], groups: list[MutexGroup],
                     loc[a] = (idx, j)
         else:
             loc[v.atoms[1]] = (idx, 1)
-    return Encoding(variables, loc, frozenset(static_true), none_value, offset)
+    return FiniteDomain(variables, loc, frozenset(static_true), none_value, offset)
