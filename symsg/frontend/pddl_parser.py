@@ -28,7 +28,8 @@ from symsg.resources import lark_parser
 from symsg.frontend import pddl_ast as A
 from symsg.frontend.requirements import SUPPORTED, UNSUPPORTED
 from symsg.frontend.source import check_parens, line_index, normalize, read_source, tokens_from
-from symsg.frontend.turns import TURN_MODELS, TurnsProblem, parse_turns_option, validate_first, validate_model
+from symsg.frontend.turn_syntax import (TURN_MODELS, TurnsProblem, parse_turns_option,
+                                        validate_first, validate_model)
 
 log = logging.getLogger(__name__)
 

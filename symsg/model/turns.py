@@ -1,5 +1,7 @@
 """Turn models (docs/semantics.md section 3) compiled into state variables, guards and assignments.
 
+The model comes checked from the problem or ``--turns`` (:mod:`symsg.frontend.turn_syntax`).
+
 Every model has the variable ``turn`` (values robot, human; always variable 0)
 and adds to each action's guard "it is the owner's turn" and to each outcome
 the hand-over of control:

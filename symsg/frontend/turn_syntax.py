@@ -1,7 +1,8 @@
-"""The turn model of a problem: validation shared by the ``:turns`` section and ``--turns``.
+"""The syntax of a turn model: checks shared by the ``:turns`` section and ``--turns``.
 
-docs/semantics.md section 3 defines the models; this module only checks that a model's name and
-parameters make sense and builds the :class:`~symsg.frontend.pddl_ast.Turns` value. The
+docs/semantics.md section 3 defines the models; this module only checks that a model's name
+and parameters make sense and builds the :class:`~symsg.frontend.pddl_ast.Turns` value,
+which :mod:`symsg.model.turns` compiles into the game's state variables and guards. The
 problem-file syntax is ``(:turns MODEL [:first robot|human] [:pass-when-stuck])`` with MODEL
 ``alternate``, ``(ratio R H)``, ``(human-stop p)`` or ``(human-budget k)``; the command-line
 syntax is ``alternate | ratio:R:H | human-stop:P | human-budget:K`` optionally followed by
