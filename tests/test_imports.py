@@ -21,7 +21,7 @@ PACKAGE = Path(symsg.__file__).resolve().parent
 #: below its own. The explicit and symbolic engines share a layer and so never import
 #: each other; the hybrid engine builds on both, the auto engine on all three.
 LAYERS = [
-    {"symsg.errors", "symsg.deps"},
+    {"symsg.errors", "symsg.deps", "symsg.grammar"},
     {"symsg.resources", "symsg.progress", "symsg.limits"},
     {"symsg.frontend"},
     {"symsg.logic"},
@@ -34,6 +34,7 @@ LAYERS = [
     {"symsg.api", "symsg"},
     {"symsg.cli"},
     {"symsg.__main__"},
+    {"symsg.examples"},         # installed copies of examples/: scripts that use the API
 ]
 
 
