@@ -31,6 +31,11 @@ def _stage(game, objective):
     return ctx, maxer, attr & ~fin, ctx.m.ite(fin, 1.0, 0.0)
 
 
+def _sub(ctx, maybe, maxer):
+    """The probability iteration's problem on ``maybe`` under all choices."""
+    return iteration.Undecided(maybe, ctx.guards, maxer, False)
+
+
 def _le(ctx, a, b, tol=1e-9):
     """``a <= b + tol`` on every reachable product state."""
     return (a.gt(b + tol) & ctx.reach) == ctx.enc.zero
@@ -39,10 +44,10 @@ def _le(ctx, a, b, tol=1e-9):
 @given(wide_games(), st.sampled_from(["pmax", "pmin"]), st.sampled_from(MODES))
 def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, objective, mode):
     ctx, maxer, maybe, v0 = _stage(game, objective)
-    _, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+    _, upper, _, cert = iteration.interval_iteration(ctx, _sub(ctx, maybe, maxer), v0,
                                                      1e-8, 100_000, 1.0)
     assert cert
-    sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode)
+    sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), mode)
     v = v0
     for _ in range(30):
         jacobi = ctx.m.ite(maybe, qvalues.bellman(ctx, v, ctx.guards, maxer, False), v)
@@ -59,14 +64,14 @@ def test_sweeps_dominate_jacobi_and_stay_below_the_certified_upper_bound(game, o
        st.booleans())
 def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximate):
     ctx, maxer, maybe, v0 = _stage(game, objective)
-    v, _, converged = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False,
+    v, _, converged = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0,
                                                 1e-10, 100_000, sweeps=mode,
                                                 approximate=approximate)
     assert converged
     ref = explicit.solve(game, objective, sound=True, epsilon=1e-8)
     assert ctx.value_at_initial(v) == pytest.approx(ref.value, abs=1e-6)
     # rounded down or not, an iterate never passes the value
-    _, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+    _, upper, _, cert = iteration.interval_iteration(ctx, _sub(ctx, maybe, maxer), v0,
                                                      1e-8, 100_000, 1.0)
     assert cert and _le(ctx, v, upper)
 
@@ -83,18 +88,18 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
         return new
     monkeypatch.setattr(iteration.Sweeps, "__call__", traced)
     # below the size threshold nothing is rounded: the same iterates as exact sweeps
-    exact = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
+    exact = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-7, 100_000,
                                       approximate=False)
     monkeypatch.setattr(iteration, "ROUND_MIN_NODES", max(sizes) + 1)
-    small = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7, 100_000,
+    small = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-7, 100_000,
                                       approximate=True)
     assert small[0] == exact[0]
     monkeypatch.setattr(iteration, "ROUND_MIN_NODES", 0)      # round every value ADD
     out = {}
     for approximate in (False, True):
         sizes.clear()
-        sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False)
-        v, n, ok = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-7,
+        sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer))
+        v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-7,
                                              100_000, sweeps=sweep, approximate=approximate)
         assert ok
         out[approximate] = (ctx.value_at_initial(v), max(sizes), n, sweep.grid)
@@ -104,8 +109,8 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
     assert n_approx <= n_exact + 5
     assert grid is not None and 2.0 ** -grid < 1e-7
     # Jacobi steps are never rounded (strategy checks, sound iteration)
-    jacobi = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, "jacobi")
-    iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-5, 100_000,
+    jacobi = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), "jacobi")
+    iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-5, 100_000,
                               sweeps=jacobi)
     assert jacobi.grid is None
 
@@ -116,9 +121,9 @@ def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
     ref = explicit.solve(game, "pmax", sound=True, epsilon=1e-8).value
     runs = {}
     for mode in ("chained", "gauss-seidel", "jacobi"):
-        sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode)
+        sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), mode)
         assert sweep.mode == mode
-        v, n, ok = iteration.value_iteration(ctx, maybe, v0, ctx.guards, maxer, False, 1e-8,
+        v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-8,
                                              100_000, sweeps=sweep)
         assert ok
         runs[mode] = n
@@ -133,9 +138,9 @@ def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
 def test_expensive_chains_fall_back_to_gauss_seidel(monkeypatch):
     game = pickplace_game(3, 6, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
-    assert len(iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False).batches) > 1
+    assert len(iteration.Sweeps(ctx, _sub(ctx, maybe, maxer)).batches) > 1
     monkeypatch.setattr(iteration, "MAX_CHAIN_COST", 1.0)
-    sweep = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, "chained")
+    sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), "chained")
     assert sweep.mode == "gauss-seidel" and len(sweep.batches) == 1
 
 
@@ -189,7 +194,7 @@ def test_the_humans_quitting_makes_one_class_on_pickplace_lost():
     assert big[0] == pytest.approx(0.95) and len(big[1]) == 1
     v = v0
     for _ in range(3):
-        v = iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False)(v)
+        v = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer))(v)
     _check_classes(ctx, v, False, 0.0)
 
 
@@ -199,12 +204,12 @@ def test_upper_sweeps_descend_and_stay_above_the_value(game, objective, mode):
     engine's certified lower bound at any reachable state, and never ascend."""
     ctx, maxer, maybe, v0 = _stage(game, objective)
     ref = explicit.solve(game, objective, sound=True, epsilon=1e-10)
-    lower, upper, _, cert = iteration.interval_iteration(ctx, maybe, v0, ctx.guards, maxer,
+    lower, upper, _, cert = iteration.interval_iteration(ctx, _sub(ctx, maybe, maxer), v0,
                                                          1e-8, 100_000, 1.0, sweeps=mode)
     assert cert
     lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
     assert lo - 1e-9 <= ref.upper and ref.lower <= up + 1e-9
-    down = iteration.UpperSweeps(iteration.Sweeps(ctx, maybe, ctx.guards, maxer, False, mode))
+    down = iteration.UpperSweeps(iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), mode))
     u = ctx.m.ite(maybe, ctx.m.const(1.0), v0)
     for _ in range(30):
         new = down(u)

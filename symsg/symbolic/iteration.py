@@ -25,6 +25,8 @@ proper strategy, with the lower bound raised on zero-cost end components
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import logging
 import time
 
@@ -35,6 +37,19 @@ from .strategy import restricted_guards
 from .transitions import batches_by_shape, interleave, split_connectors
 
 log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Undecided:
+    """What an iteration solves: the undecided product states ``maybe`` (0/1 ADD), the
+    allowed choices ``guards`` per (group index, player), the maximiser, and whether the
+    values are expected costs (``reward``). ``stages.Stage`` has these fields and is
+    accepted wherever an Undecided is."""
+
+    maybe: object
+    guards: dict
+    maxer: int
+    reward: bool
 
 
 class Sweeps:
@@ -66,14 +81,14 @@ class Sweeps:
     the end: switching to Gauss-Seidel once the ADD is stable regrows it.
     The minimiser is updated after every batch: updating it less often saves
     no sweeps. Where a chained sweep costs many Jacobi steps and the large
-    phase is short, Jacobi steps win (:data:`MAX_CHAIN_COST`); strategy checks
-    use Jacobi steps (``engine.analyse``).
+    phase is short, Jacobi steps win (:data:`MAX_CHAIN_COST`).
     """
 
-    def __init__(self, ctx: Context, maybe, guards, maxer: int, reward: bool,
-                 mode: str = "chained", delta: float = 0.0):
+    def __init__(self, ctx: Context, sub: Undecided, mode: str = "chained",
+                 delta: float = 0.0):
         if mode not in SWEEPS:
             raise ValueError(f"unknown sweep mode {mode!r}: one of {', '.join(SWEEPS)}")
+        maybe, guards, maxer, reward = sub.maybe, sub.guards, sub.maxer, sub.reward
         self.ctx = ctx
         self.maybe = maybe
         self.guards = guards
@@ -180,10 +195,10 @@ def refine_grid(ctx, sweep: Sweeps, old, new) -> None:
     sweep.grid = k if k <= GRID_MAX else None
 
 
-def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, eps: float,
-                    max_iterations: int, log_every: int = 50, sweeps: "str | Sweeps" = "chained",
+def value_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int, *,
+                    log_every: int = 50, sweeps: "str | Sweeps" = "chained",
                     approximate: bool = True):
-    """Iterate ``v := sweep(v)`` on ``maybe`` until successive iterates differ by < eps
+    """Iterate ``v := sweep(v)`` on ``sub.maybe`` until successive iterates differ by < eps
     (:class:`Sweeps`, or a mode name; ``v`` must be a sub-fixpoint, as every caller's
     start is).
 
@@ -206,8 +221,7 @@ def value_iteration(ctx: Context, maybe, v, guards, maxer: int, reward: bool, ep
     and the rounding's intermediate ADDs bring garbage collections, which empty CUDD's
     cache.
     """
-    sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, maybe, guards, maxer,
-                                                             reward, sweeps)
+    sweep = sweeps if isinstance(sweeps, Sweeps) else Sweeps(ctx, sub, sweeps)
     it = 0
     t0 = time.perf_counter()
     while it < max_iterations:
@@ -287,8 +301,9 @@ class _EndComponentBound:
     ``z``, its exits and staying choices, recomputed from the bound that decides the
     opponent's optimal choices at iterations 1, 2, 4, 8, ... (they settle)."""
 
-    def __init__(self, ctx: Context, guards, maxer: int, maybe, tol: float = 1e-9):
-        self.ctx, self.guards, self.maxer, self.maybe, self.tol = ctx, guards, maxer, maybe, tol
+    def __init__(self, ctx: Context, sub: Undecided, tol: float = 1e-9):
+        self.ctx, self.tol = ctx, tol
+        self.guards, self.maxer, self.maybe = sub.guards, sub.maxer, sub.maybe
         self.next = 1
         self.z = ctx.enc.zero
         self.exits: list = []
@@ -397,8 +412,8 @@ DEFLATE_IDLE = 16
 UPPER_EVERY = 4
 
 
-def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
-                       max_iterations: int, cap: float, sweeps: str = "chained"):
+def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
+                       cap: float, sweeps: str = "chained"):
     """Sound bounds for probabilities: the lower iterate ascends from ``v`` by
     :class:`Sweeps`, the upper descends from ``cap`` by :class:`UpperSweeps` with
     :class:`_Deflation`, until they are at most ``eps`` apart at the initial state. Both
@@ -406,10 +421,10 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
     down and the upper up, so both stay bounds.
     The explicit engine runs the same algorithm (``explicit.iteration.
     interval_iteration``). Returns ``(lower, upper, iterations, certified)``."""
-    m = ctx.m
-    sweep = Sweeps(ctx, maybe, guards, maxer, False, sweeps)
+    m, maybe = ctx.m, sub.maybe
+    sweep = Sweeps(ctx, sub, sweeps)
     down = UpperSweeps(sweep)
-    deflate = _Deflation(ctx, guards, maxer, maybe)
+    deflate = _Deflation(ctx, sub)
     lower, upper = v, m.ite(maybe, m.const(cap), v)
     it = 0
     moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
@@ -454,8 +469,8 @@ def interval_iteration(ctx: Context, maybe, v, guards, maxer: int, eps: float,
 
 # ---------------------------------------------------------------- zero-cost end components
 
-def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: float,
-                       max_iterations: int, sweeps: str = "chained", start=None):
+def proper_upper_bound(ctx: Context, sub: Undecided, proper, eps: float, max_iterations: int,
+                       sweeps: str = "chained", start=None):
     """A certified upper bound of the expected cost: the cost of the reacher's proper
     strategy ``proper`` (choice ADD, 1 + group index) against a best response.
 
@@ -471,16 +486,17 @@ def proper_upper_bound(ctx: Context, maybe, guards, maxer: int, proper, eps: flo
     guess, uncertified.
     """
     m, zero = ctx.m, ctx.enc.zero
-    fixed = restricted_guards(ctx, guards, 1 - maxer, proper)
+    maybe, maxer = sub.maybe, sub.maxer
+    fixed = restricted_guards(ctx, sub.guards, 1 - maxer, proper)
     delta = eps * max([1.0] + [g.cost for g in ctx.groups])
-    sweep = Sweeps(ctx, maybe, fixed, maxer, True, sweeps, delta=delta)
+    fixed_sub = Undecided(maybe, fixed, maxer, True)
+    sweep = Sweeps(ctx, fixed_sub, sweeps, delta=delta)
 
     def step(x):
         return m.ite(maybe, bellman(ctx, x, fixed, maxer, True, delta), x)
 
-    w, it, _ = value_iteration(ctx, maybe, zero * 1.0 if start is None else start, fixed,
-                               maxer, True, eps / 10, max_iterations, sweeps=sweep,
-                               approximate=False)
+    w, it, _ = value_iteration(ctx, fixed_sub, zero * 1.0 if start is None else start,
+                               eps / 10, max_iterations, sweeps=sweep, approximate=False)
     # The check holds once B'(w) - w <= margin * (cost + delta) / (1 + margin) everywhere,
     # so on zero-cost choices w must be close to its fixpoint: sweeps bring it there
     # faster than a wider margin, which loosens the bound; the margin doubles only after
@@ -572,7 +588,7 @@ class _Inflation(_EndComponentBound):
         return m.ite(self.z, lower.max(b.min(upper)), lower)
 
 
-def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper, eps: float,
+def proper_cost_iteration(ctx: Context, sub: Undecided, lower, proper, eps: float,
                           sound: bool, max_iterations: int, sweeps: str = "chained"):
     """Expected costs: iterate down from a proper strategy's cost (the explicit engine's
     algorithm, ``explicit.iteration.proper_cost_iteration``).
@@ -589,9 +605,9 @@ def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper
     <= eps * max(1, lower)`` at the initial state. Returns ``(lower, upper,
     iterations, certified)``.
     """
-    upper, it, ok = proper_upper_bound(ctx, maybe, guards, maxer, proper, eps, max_iterations,
-                                       sweeps, start=lower)
-    sweep = Sweeps(ctx, maybe, guards, maxer, True, sweeps)
+    upper, it, ok = proper_upper_bound(ctx, sub, proper, eps, max_iterations, sweeps,
+                                       start=lower)
+    sweep = Sweeps(ctx, sub, sweeps)
     down = UpperSweeps(sweep)
     if not sound:
         while it < max_iterations:
@@ -602,7 +618,7 @@ def proper_cost_iteration(ctx: Context, maybe, lower, guards, maxer: int, proper
                 return new, new, it, False
             upper = new
         return upper, upper, it, False
-    inflate = _Inflation(ctx, guards, maxer, maybe)
+    inflate = _Inflation(ctx, sub)
     while True:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
         if ok and up - lo <= eps * max(1.0, abs(lo)):

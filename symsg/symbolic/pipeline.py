@@ -116,7 +116,7 @@ class Pipeline:
         converged, node count per sweep)."""
         ctx = self.ctx
         if self._sweep is None:
-            self._sweep = iteration.Sweeps(ctx, st.maybe, st.guards, st.maxer, st.reward)
+            self._sweep = iteration.Sweeps(ctx, st)
         nodes: list[int] = []
         t0 = time.perf_counter()
         done = 0

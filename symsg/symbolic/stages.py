@@ -184,8 +184,8 @@ def _near_optimal_proper(ctx: Context, st: Stage, v, epsilon: float, max_iterati
     undecided state); else Prob1's attractor strategy (``Stage.proper``). A near-optimal
     proper strategy's cost is a near-tight upper bound, where the attractor strategy's
     can be far above the value and slow to compute."""
-    lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer, True,
-                                             epsilon, max_iterations, sweeps=sweeps)
+    lower, it, _ = iteration.value_iteration(ctx, st, v, epsilon, max_iterations,
+                                             sweeps=sweeps)
     choice = strategy.extract(ctx, st, lower, st.guards, st.fin,
                               tol=strategy_tolerance(True, epsilon))[st.reacher]
     fixed = strategy.restricted_guards(ctx, st.guards, st.reacher, choice)
@@ -218,18 +218,15 @@ def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
     if st.reward and (sound or zero_ec):
         v, proper, before = _near_optimal_proper(ctx, st, v, epsilon, max_iterations, sweeps)
         lower, upper, it, cert = iteration.proper_cost_iteration(
-            ctx, st.maybe, v, st.guards, st.maxer, proper, epsilon, sound,
-            max_iterations - before, sweeps=sweeps)
+            ctx, st, v, proper, epsilon, sound, max_iterations - before, sweeps=sweeps)
         it += before
         follow = upper
     elif sound:
         lower, upper, it, cert = iteration.interval_iteration(
-            ctx, st.maybe, v, st.guards, st.maxer, epsilon, max_iterations, st.cap,
-            sweeps=sweeps)
+            ctx, st, v, epsilon, max_iterations, st.cap, sweeps=sweeps)
         follow = lower
     else:
-        lower, it, _ = iteration.value_iteration(ctx, st.maybe, v, st.guards, st.maxer,
-                                                 st.reward, epsilon, max_iterations,
+        lower, it, _ = iteration.value_iteration(ctx, st, v, epsilon, max_iterations,
                                                  sweeps=sweeps)
         upper, cert, follow = lower, False, lower
     if st.reward:
