@@ -213,7 +213,8 @@ class Game:
         """Solve for the initial state; ``objective`` defaults to the problem's (pmax or rmin).
 
         Sound by default: the result's ``[lower, upper]`` is proven to contain the value,
-        ``upper - lower <= epsilon`` (relative above 1 for costs). When sound iteration
+        ``upper - lower <= 2 epsilon`` (relative above 1 for costs), so ``value``, their
+        midpoint, is within epsilon of the true value. When sound iteration
         does not get there within ``max_iterations``, :class:`~symsg.errors.IterationLimit`
         carries the bounds reached. ``sound=False`` is plain value iteration, whose
         result is not certified (``lower``/``upper`` None).
@@ -229,8 +230,9 @@ class Game:
             res.time_s.setdefault(k, v)
         if sound and not res.certified:
             raise IterationLimit(
-                f"sound iteration did not bring the bounds within epsilon = {epsilon:g} in "
-                f"{res.iterations} iterations (--max-iterations {max_iterations})",
+                f"sound iteration did not bring the bounds within 2 epsilon (epsilon = "
+                f"{epsilon:g}) in {res.iterations} iterations (--max-iterations "
+                f"{max_iterations})",
                 partial={"phase": "iterate", "iterations": res.iterations,
                          "lower": res.iterates.get("lower")})
         return res

@@ -157,8 +157,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
                    help="what to optimise; default: rmin if the problem has :metric minimize (total-cost), else pmax")
     p.add_argument("--epsilon", type=_epsilon, default=1e-6,
-                   help="precision, a number in (0, 1): the certified bounds are at most "
-                        "epsilon apart (relative above 1 for costs; default 1e-6)")
+                   help="precision, a number in (0, 1): the printed value is within epsilon "
+                        "of the true value, the certified bounds at most 2 epsilon apart "
+                        "(relative above 1 for costs; default 1e-6)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--sound", action="store_true",
                       help="certified bounds [lower, upper] (the default; kept for scripts)")

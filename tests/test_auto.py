@@ -77,7 +77,7 @@ def test_forced_paths_on_deadlock_example(path, engine, sound, examples):
     assert close(res.value, ref.value, 1e-5)
     if sound:
         assert res.lower - 1e-9 <= ref.value <= res.upper + 1e-9
-        assert res.certified and res.upper - res.lower <= 1e-6
+        assert res.certified and res.upper - res.lower <= 2e-6
 
 
 @pytest.mark.parametrize("name", ["deadlock", "tictactoe"])

@@ -106,7 +106,7 @@ def test_every_engine_counts_and_certifies_alike(name, arch):
     assert {k: stats[k] for k in COUNTS} == {k: ref[k] for k in COUNTS}
     res = engine.solve(arch, "pmax", SolveOptions(sound=True, check_strategy=True))
     assert res.certified and res.lower <= res.value <= res.upper
-    assert res.upper - res.lower <= 1e-6
+    assert res.upper - res.lower <= 2e-6
     lo, up = res.stats["strategy_bounds"]
     assert lo <= res.upper + 1e-9 and res.lower <= up + 1e-9   # the strategy is optimal
     state, q = initial_product(arch)

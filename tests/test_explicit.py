@@ -90,7 +90,7 @@ def test_values_bounds_and_strategies_equal_exact(objective, game):
     else:
         assert sound.certified
         assert sound.lower <= float(exact) + 1e-12 and float(exact) <= sound.upper + 1e-12
-        assert sound.upper - sound.lower <= 1e-6 * max(1.0, float(exact)) + 1e-12
+        assert sound.upper - sound.lower <= 2e-6 * max(1.0, float(exact)) + 1e-12
     # the extracted strategies attain the value: each against a best response, and together
     product = plain.strategy.product
     choice = plain.strategy.choice

@@ -214,7 +214,7 @@ def test_random_games_sound_bounds_contain_exact_value(game, objective):
     assert res.lower - 1e-9 <= exact <= res.upper + 1e-9, (res.lower, exact, res.upper)
     if res.certified:       # costs: relative precision, as the explicit engine's cost iteration
         scale = max(1.0, abs(exact)) if objective in ("rmin", "rmax") else 1.0
-        assert res.upper - res.lower <= 1e-6 * scale + 1e-12
+        assert res.upper - res.lower <= 2e-6 * scale + 1e-12
 
 
 def test_strategy_items_cover_live_states(examples):

@@ -254,14 +254,14 @@ def interval_iteration(graph, sub: SubGame, lower: np.ndarray, upper: np.ndarray
         lower[sub.states] = np.maximum(lower[sub.states], low_new)
         upper[sub.states] = np.minimum(upper[sub.states], up_new)
         deflate(it, cv_low, low_new, cv_up, upper)
-        if upper[init] - lower[init] <= epsilon:
+        if upper[init] - lower[init] <= 2 * epsilon:
             break
         if it % 16 == 0:
             _check_time(deadline, it, lower, upper, init)
     log.info("interval iteration: %d iterations on %d states, gap %.3g; %d MEC decompositions "
              "(%.2f s), %d MECs", it, sub.size, upper[init] - lower[init], deflate.computed,
              deflate.seconds, deflate.num_mecs)
-    return Iterated(lower, upper, it, bool(upper[init] - lower[init] <= epsilon))
+    return Iterated(lower, upper, it, bool(upper[init] - lower[init] <= 2 * epsilon))
 
 
 def cost_iteration(sub: SubGame, x: np.ndarray, *, epsilon: float, sound: bool,
@@ -371,7 +371,7 @@ def proper_cost_iteration(graph, sub: SubGame, x: np.ndarray, proper: np.ndarray
     then B(U) <= B'_s0(U) - delta < U, and all counter-strategies being proper against
     s0, U is above the cost of s0, hence above the value. With ``sound``, the lower
     bound iterates from 0, raised on zero-cost end components (:class:`_EndComponentBound`) when
-    ``inflate``, until ``U - L <= epsilon * max(1, L)`` at the initial state. Otherwise
+    ``inflate``, until ``U - L <= 2 epsilon max(1, L)`` at the initial state. Otherwise
     U starts from the plain estimate of the cost of s0 (no delta; B is non-expansive, so
     starting below it by e ends at most e below the value) and iterates until successive
     iterates differ by less than epsilon (relative), like plain value iteration.
@@ -389,7 +389,7 @@ def proper_cost_iteration(graph, sub: SubGame, x: np.ndarray, proper: np.ndarray
     def closed() -> bool:
         """The gap at the initial state, or everywhere if the precomputation decided it."""
         lo, up = lower[watch], upper[watch]
-        return bool((up - lo <= epsilon * np.maximum(1.0, np.abs(lo))).all())
+        return bool((up - lo <= 2 * epsilon * np.maximum(1.0, np.abs(lo))).all())
 
     while it < max_iterations and np.isfinite(upper[states]).all():
         it += 1

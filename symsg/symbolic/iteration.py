@@ -416,7 +416,8 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
                        cap: float, sweeps: str = "chained"):
     """Sound bounds for probabilities: the lower iterate ascends from ``v`` by
     :class:`Sweeps`, the upper descends from ``cap`` by :class:`UpperSweeps` with
-    :class:`_Deflation`, until they are at most ``eps`` apart at the initial state. Both
+    :class:`_Deflation`, until they are at most ``2 eps`` apart at the initial state (their
+    midpoint is then within ``eps`` of the value). Both
     are rounded to the grid of approximate sweeps (:func:`value_iteration`), the lower
     down and the upper up, so both stay bounds.
     The explicit engine runs the same algorithm (``explicit.iteration.
@@ -431,7 +432,7 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
     every = due = DEFLATE_EVERY   # deflation's schedule: at ``due``, then ``every`` on
     while True:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-        if up - lo <= eps:
+        if up - lo <= 2 * eps:
             log.info("interval iteration: %d sweeps, gap %.3g", it, up - lo)
             return lower, upper, it, True
         if it >= max_iterations:
@@ -602,7 +603,7 @@ def proper_cost_iteration(ctx: Context, sub: Undecided, lower, proper, eps: floa
     :class:`UpperSweeps`. Plain: until successive iterates differ by < eps
     (``lower == upper``, uncertified). Sound: ``lower`` (from below, a sub-fixpoint)
     rises by :class:`Sweeps` and :class:`_Inflation`; certified once ``upper - lower
-    <= eps * max(1, lower)`` at the initial state. Returns ``(lower, upper,
+    <= 2 eps max(1, lower)`` at the initial state. Returns ``(lower, upper,
     iterations, certified)``.
     """
     upper, it, ok = proper_upper_bound(ctx, sub, proper, eps, max_iterations, sweeps,
@@ -621,7 +622,7 @@ def proper_cost_iteration(ctx: Context, sub: Undecided, lower, proper, eps: floa
     inflate = _Inflation(ctx, sub)
     while True:
         lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-        if ok and up - lo <= eps * max(1.0, abs(lo)):
+        if ok and up - lo <= 2 * eps * max(1.0, abs(lo)):
             return lower, upper, it, True
         if it >= max_iterations:
             return lower, upper, it, False
