@@ -248,17 +248,19 @@ class UpperSweeps:
     """Chained sweeps from above: the upper iterate of :func:`interval_iteration`.
 
     The batches of the lower :class:`Sweeps`, but a maximum cannot be taken piecewise
-    from above, so every batch keeps its masked Q-value ``Q_b`` (the maximum over its
-    choices, -inf where it has none), recomputed from the current iterate when its turn
-    comes, and the maximiser's states take ``min(u, max_b Q_b)``. Each ``Q_b`` was
-    computed from an iterate above the value, so it is above the batch's Q-value at the
-    value, and their maximum above the value: the iterate stays an upper bound. The
-    minimiser's states take the minimum over all their choices, as in the lower sweeps.
+    from above, so every batch has its masked Q-value ``Q_b`` (the maximum over its
+    choices, -inf where it has none), all computed from the sweep's start and each
+    recomputed from the current iterate when its turn comes, and the maximiser's states
+    take ``min(u, max_b Q_b)``. Each ``Q_b`` was computed from an iterate above the
+    value, so it is above the batch's Q-value at the value, and their maximum above the
+    value: the iterate stays an upper bound. The minimiser's states take the minimum
+    over all their choices, as in the lower sweeps. The ``Q_b`` do not outlive the
+    sweep: between the (less frequent) upper sweeps, keeping a dozen of them alive
+    slows every lower sweep more than recomputing them costs.
     """
 
     def __init__(self, lower: Sweeps):
         self.s = lower
-        self.q: dict[int, object] = {}
         self.round_min = ROUND_MIN_NODES
 
     def _batch_q(self, classes, u):
@@ -271,17 +273,15 @@ class UpperSweeps:
         if s.mode == "jacobi":
             return m.ite(s.maybe, bellman(s.ctx, u, s.guards, s.maxer, s.reward,
                                           s.delta).min(u), u)
-        if not self.q:
-            for b, classes in zip(s.batches, s.batch_classes):
-                if classes:
-                    self.q[id(b)] = self._batch_q(classes, u)
+        qs = {id(b): self._batch_q(classes, u)
+              for b, classes in zip(s.batches, s.batch_classes) if classes}
         region = s.region[s.maxer]
         start = u
         for b, classes in zip(s.batches, s.batch_classes):
             if classes:
-                self.q[id(b)] = self._batch_q(classes, u)
+                qs[id(b)] = self._batch_q(classes, u)
                 best = None
-                for q in self.q.values():
+                for q in qs.values():
                     best = q if best is None else best.max(q)
                 u = m.ite(region, best.min(u).max(0.0), u)
             if UPPER_MIN_EVERY_BATCH:
