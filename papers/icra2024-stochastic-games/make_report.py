@@ -552,6 +552,24 @@ def memory_table() -> str:
                      "symbolic peak RSS", "ratio"], out))
 
 
+def frontier_table() -> str:
+    """pickplace-lost beyond 5 objects, certified: status, interval, time and memory."""
+    rows = read("frontier")
+    if rows is None:
+        return missing("python benchmarks/scaling.py --sizes 6x10,8x12 --scenarios lost "
+                       "--engines symbolic-sound --timeout 1200 --out frontier")
+    out = []
+    for r in rows:
+        ok = r.get("status") == "ok"
+        out.append([r["instance"], num(r.get("states")), r.get("status"),
+                    f"[{value(r.get('lower'))}, {value(r.get('upper'))}]" if ok else "–",
+                    num(r.get("iterations")) if ok else "–", secs(r.get("wall_s")),
+                    f"{num(r.get('peak_rss_mb'), 0)} MB" if ok else "–",
+                    num((_dd(r) or {}).get("value")) if ok else "–"])
+    return table(["instance", "states", "status", "certified [lower, upper]", "sweeps",
+                  "wall (s)", "peak RSS", "value ADD nodes"], out)
+
+
 def hybrid_table() -> str:
     rows = read("hybrid")
     if rows is None:
@@ -583,6 +601,7 @@ TABLES = {
     "scaling-lost": scaling_lost_table,
     "hybrid": hybrid_table,
     "memory": memory_table,
+    "frontier": frontier_table,
 }
 
 MARK = re.compile(r"(<!-- table:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /table:(?P=name) -->)",
