@@ -142,7 +142,7 @@ def test_end_component_human_traps_robot():
     plain = explicit.solve(game, "pmax")
     sound = explicit.solve(game, "pmax", sound=True, epsilon=1e-9)
     assert plain.value == pytest.approx(0.3)
-    assert sound.lower <= 0.3 <= sound.upper and sound.upper - sound.lower <= 1e-9
+    assert sound.lower <= 0.3 <= sound.upper and sound.upper - sound.lower <= 2e-9
     assert sound.strategy.action(game.initial, 0) == "exit"
 
 

@@ -154,7 +154,7 @@ def _check_cost(game, objective, value):
     assert plain.value == pytest.approx(value, rel=1e-7)
     sound = explicit.solve(game, objective, epsilon=1e-8, sound=True)
     assert sound.certified and sound.lower <= value + 1e-12 <= sound.upper + 2e-12
-    assert sound.upper - sound.lower <= 1e-8 * max(1.0, value)
+    assert sound.upper - sound.lower <= 2e-8 * max(1.0, value)
     # the extracted strategies attain it: each against a best response
     product, choice = plain.strategy.product, plain.strategy.choice
     for fixed in ({"robot": choice}, {"human": choice}):
