@@ -15,8 +15,9 @@ of rank k takes an optimal choice with a successor of rank < k (inside Prob1
 this is the almost-sure attractor strategy). The other player takes the first
 optimal choice, except where a cost is +inf for it (outside the reacher's
 Prob1): there it plays the spoiling strategy of the Prob1 fixpoint, which
-avoids the target with positive probability. :func:`evaluate` fixes a strategy and solves the remaining
-one-player game again, which is how tests and ``solve`` check it.
+avoids the target with positive probability. :func:`restricted_guards` fixes a
+player's strategy; solving the remaining one-player game again is how tests and
+``--check-strategy`` check it.
 
 ``SymbolicStrategy.items()`` enumerates the product states (small models);
 for large models keep the ADD (``add``) and query it with ``action``.
