@@ -169,19 +169,28 @@ class GameGraph:
     def state(self, index: int) -> tuple[int, ...]:
         return tuple(int(v) for v in self.decode(self.codes[index:index + 1])[:, 0])
 
-    def encode(self, state) -> int:
+    def encode(self, cols: np.ndarray) -> np.ndarray:
+        """Codes of the states ``cols[:, j]`` (value indices); -1 for a state never interned."""
+        cols = np.asarray(cols, dtype=np.int64)
         if self.interner is not None:
-            return self.interner.find(state)
-        return int(np.dot(np.asarray(state, dtype=np.int64), self.strides))
+            return np.array([self.interner.find(cols[:, j]) for j in range(cols.shape[1])],
+                            dtype=np.int64)
+        return self.strides @ cols
+
+    def indices_of(self, cols: np.ndarray) -> np.ndarray:
+        """Index of each state ``cols[:, j]`` (value indices), -1 where it is not reachable."""
+        codes = self.encode(cols)
+        sorted_codes, order = self._sorted()
+        if not len(sorted_codes):
+            return np.full(len(codes), -1, dtype=np.int64)
+        pos = np.minimum(np.searchsorted(sorted_codes, codes), len(sorted_codes) - 1)
+        found = (sorted_codes[pos] == codes) & (codes >= 0)
+        return np.where(found, order[pos], -1)
 
     def index_of(self, state) -> int | None:
         """Index of a state given as value indices, or None if it is not reachable."""
-        code = self.encode(state)
-        sorted_codes, order = self._sorted()
-        pos = int(np.searchsorted(sorted_codes, code))
-        if pos < len(sorted_codes) and sorted_codes[pos] == code:
-            return int(order[pos])
-        return None
+        i = int(self.indices_of(np.asarray(state, dtype=np.int64).reshape(-1, 1))[0])
+        return None if i < 0 else i
 
     def _sorted(self):
         cached = getattr(self, "_sorted_cache", None)
@@ -556,16 +565,21 @@ class ProductGraph:
     def action_name(self, choice: int) -> str:
         return self.game_graph.action_name(int(self.choice_game[choice]))
 
-    def index_of(self, state, q: int) -> int | None:
-        s = self.game_graph.index_of(state)
-        if s is None:
-            return None
-        code = s * self.num_q + q
+    def indices_of(self, cols: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Index of each product state (``cols[:, j]``, ``q[j]``), -1 where not reachable."""
+        s = self.game_graph.indices_of(cols)
+        code = s * self.num_q + np.asarray(q, dtype=np.int64)
         codes = getattr(self, "_codes_cache", None)
         if codes is None:                   # sorted, since states are ordered by (s, q)
             codes = self._codes_cache = self.state.astype(np.int64) * self.num_q + self.q
-        pos = int(np.searchsorted(codes, code))
-        return pos if pos < len(codes) and codes[pos] == code else None
+        if not len(codes):
+            return np.full(len(code), -1, dtype=np.int64)
+        pos = np.minimum(np.searchsorted(codes, code), len(codes) - 1)
+        return np.where((s >= 0) & (codes[pos] == code), pos, -1)
+
+    def index_of(self, state, q: int) -> int | None:
+        i = int(self.indices_of(np.asarray(state, dtype=np.int64).reshape(-1, 1), [q])[0])
+        return None if i < 0 else i
 
     def restrict(self, keep_choice: np.ndarray) -> "ProductGraph":
         """The same product with only the choices in ``keep_choice`` (every state keeps >= 1)."""

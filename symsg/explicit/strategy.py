@@ -129,11 +129,7 @@ class ProductValues(StateValues):
         self.certified = certified
 
     def bounds(self, cols, q):
-        n = len(q)
-        idx = np.full(n, -1, dtype=np.int64)
-        for j in range(n):
-            i = self.product.index_of(tuple(int(x) for x in cols[:, j]), int(q[j]))
-            idx[j] = -1 if i is None else i
+        idx = self.product.indices_of(cols, q)
         found = idx >= 0
         lo = np.where(found, self.lower[np.where(found, idx, 0)], np.nan)
         up = np.where(found, self.upper[np.where(found, idx, 0)], np.nan)
