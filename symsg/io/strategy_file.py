@@ -178,6 +178,13 @@ def _number(x: float):
     return x if x == x and abs(x) != float("inf") else str(x)
 
 
+def _values_label(state_values) -> str:
+    """The files' ``state_values``: what their per-state values are."""
+    if state_values is None:
+        return "none"
+    return "bounds" if state_values.certified else "estimates"
+
+
 def _entry(names, q: int, action: str, lo: float, up: float, certified: bool) -> dict:
     e = {"state": names, "q": q, "action": action}
     if lo == lo and up == up:                     # NaN: the engine did not compute it
@@ -193,8 +200,7 @@ def json_chunks(game: Game, strategy, *, objective: str, value, task: dict | Non
     """The JSON file as text pieces, one line per entry (big strategies never sit in memory)."""
     header = _header(game, FORMAT, objective=objective, value=value, task=task)
     certified = bool(state_values is not None and state_values.certified)
-    header["state_values"] = "none" if state_values is None else \
-        "bounds" if certified else "estimates"
+    header["state_values"] = _values_label(state_values)
     head = json.dumps(header)
     yield head[:-1] + ',\n "entries": ['
     sep = "\n  "
@@ -254,15 +260,10 @@ def strategy_to_dd(game: Game, strategy, *, objective: str, value, task: dict | 
         out["nodes"] = {"var": [-1], "low": [0], "high": [0], "value": [0.0], "root": 0}
         local = strategy.items()
     else:
-        from symsg.dd.arrays import export
-
-        nodes = export(symbolic.add)
         enc = symbolic.ctx.enc
         out["encoding"] = {"state_bits": [list(enc.bits[i].cur) for i in range(len(game.variables))],
                            "automaton_bits": list(enc.qbits)}
-        out["nodes"] = {"var": nodes.var.tolist(), "low": nodes.low.tolist(),
-                        "high": nodes.high.tolist(), "value": nodes.value.tolist(),
-                        "root": int(nodes.root)}
+        out["nodes"] = _nodes_json(symbolic.add)
         local = _hybrid_local(strategy) if symbolic is not strategy else ()
     index = {n: k for k, n in enumerate(names)}
     rows = [[*map(int, s), int(q), index[a]] for s, q, a in local]
@@ -277,7 +278,7 @@ def _dd_values(game: Game, state_values, rows: list) -> dict:
     """The DD file's ``values`` (diagrams) and ``override_values`` (one pair per override)."""
     import numpy as np
 
-    out: dict = {"state_values": "bounds" if state_values.certified else "estimates"}
+    out: dict = {"state_values": _values_label(state_values)}
     adds = state_values.diagrams()
     if adds is not None:
         out["values"] = dict(zip(("lower", "upper", "known"), map(_nodes_json, adds)))
