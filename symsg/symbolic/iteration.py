@@ -357,10 +357,17 @@ class _Deflation(_EndComponentBound):
                     self.exits.append((g, ex))
 
     @staticmethod
-    def _best_outcome(g, ub):
+    def _best_outcome(g, ub, cache: dict):
+        """The largest value of ``ub`` over ``g``'s outcomes; ``cache`` keeps each shared
+        successor function's cofactor (``Effect.key``: a failure outcome that only passes
+        the turn is the same in most groups) for one ``ub``."""
         succ = None
         for _, eff in g.outcomes:
-            t = eff.pre(ub)
+            k = eff.key
+            if k is None:
+                t = eff.pre(ub)
+            elif (t := cache.get(k)) is None:
+                t = cache[k] = eff.pre(ub)
             succ = t if succ is None else succ.max(t)
         return succ
 
@@ -383,15 +390,15 @@ class _Deflation(_EndComponentBound):
         while True:
             nb = b
             if maxers:
-                up, ub = b, ctx.step.back(b)
+                up, ub, cache = b, ctx.step.back(b), {}
                 for g, a in maxers:
-                    up = up.max(m.ite(a, self._best_outcome(g, ub), ninf))
+                    up = up.max(m.ite(a, self._best_outcome(g, ub, cache), ninf))
                 nb = m.ite(zmax, up, b)
             if miners:
-                ub = ctx.step.back(nb)
+                ub, cache = ctx.step.back(nb), {}
                 down = None
                 for g, a in miners:
-                    t = m.ite(a, self._best_outcome(g, ub), inf)
+                    t = m.ite(a, self._best_outcome(g, ub, cache), inf)
                     down = t if down is None else down.min(t)
                 nb = m.ite(zmin, down, nb)
             if nb == b:
