@@ -1,8 +1,9 @@
 """Symbolic reachability of the product and model statistics by exact path counting.
 
-Chained (:func:`reachable`): the image of the reached set under each effect
-group in turn (guard, then each outcome's forward substitution), then one
-automaton step on the successors' labels (deadlocks loop). The reachable
+Chained and saturating (:func:`reachable`): the image of the reached set under
+each effect group in turn (guard, then each outcome's forward substitution), then
+one automaton step on the successors' labels (deadlocks loop), the agents' moves
+applied to saturation between the other groups. The reachable
 game without the automaton is the projection of the reachable product (the
 automaton is deterministic and complete, so every play of the game has exactly
 one run).
@@ -23,55 +24,87 @@ import time
 from symsg.dd.arrays import exact_sum
 
 from .context import Context
-from .transitions import batches_by_shape, interleave, split_connectors
+from .transitions import batches_by_shape, split_connectors
 
 log = logging.getLogger(__name__)
 
 
-def _schedule(ctx: Context) -> list:
-    """Groups in the order chained reachability applies them: per player, batches by shape
-    in group order, every other batch followed by both players' connectors
-    (``transitions.split_connectors``)."""
-    split = []
+def _schedule(ctx: Context) -> tuple[list, list]:
+    """(connectors, steps): both players' connectors (``transitions.split_connectors``:
+    the agents' moves in pick-and-place), and every other group in group order, per
+    player, deadlocks last (they loop in the game but still step the automaton)."""
+    connectors, steps = [], []
     for p in (0, 1):
         mine = [g for g in ctx.groups if (g.index, p) in ctx.guards and not g.deadlock]
-        split.append(split_connectors(batches_by_shape(mine)))
-    order = interleave([o for _, others in split for o in others],
-                       [b for connectors, _ in split for b in connectors])
-    # deadlocks loop in the game but still step the automaton
-    return [g for b in order for g in b] + [g for g in ctx.groups if g.deadlock]
+        conn, others = split_connectors(batches_by_shape(mine))
+        connectors += [g for b in conn for g in b]
+        steps += [g for b in others for g in b]
+    return connectors, steps + [g for g in ctx.groups if g.deadlock]
 
 
 def reachable(ctx: Context):
     """The reachable product states (0/1 ADD); sets ``ctx.reach`` and ``ctx.game_reach``.
 
-    Chained (the forward analogue of ``qualitative.chained``): each group's image
-    of the set as it grows is added at once, groups in :func:`_schedule` order,
-    until a sweep adds nothing. Every state added is a successor of one already
-    in, so the result is the least fixpoint, as breadth-first search
-    (:func:`reachable_bfs`, kept for tests) computes it in several times the time on
-    pick-and-place, whose frontiers are larger DDs than the reached sets.
+    Chained and saturating (the forward analogue of ``qualitative.chained``): each
+    group's image of the set as it grows is added at once, and after every group that
+    is not a connector the connectors are applied until they add nothing, until a sweep
+    adds nothing. Every state added is a successor of one already in, so the result is
+    the least fixpoint, as breadth-first search (:func:`reachable_bfs`, kept for tests)
+    computes it. The order is what keeps the sets small: a breadth-first frontier, or a
+    set that has applied each move once after each step, holds "reached within so many
+    moves", a count across every object's position, while saturating the moves (the
+    agents walk anywhere between two grasps) leaves only the combinations of the steps
+    taken. This is the idea of saturation (Ciardo, Marmorstein, Siminiceanu: "Saturation
+    unbound", TACAS 2003), with the connectors as the fast events. With a composed task
+    the sets otherwise also count which goals were seen on the way.
     """
     t0 = time.perf_counter()
     enc = ctx.enc
     reach = ctx.initial
-    order = _schedule(ctx)
+    connectors, steps = _schedule(ctx)
     # a composed automaton steps only the parts whose variables a group writes
     composed = bool(ctx.game.automaton.parts)
     written = {g.index: frozenset(v for _, eff in g.outcomes for v in eff.vars)
-               for g in order if not g.deadlock} if composed else {}
+               for g in connectors + steps if not g.deadlock} if composed else {}
+
+    # a group applied to the set as it already was adds nothing: ``seen`` keeps the
+    # version of the set each group was last applied to
+    version, seen = 0, {}
+
+    def apply(reach, g):
+        nonlocal version
+        if seen.get(g.index) == version:
+            return reach
+        seen[g.index] = version
+        x = reach & g.guard
+        if x == enc.zero:
+            return reach
+        img = g.image(x)
+        new = reach | (ctx.step.forward(img, written.get(g.index)) if composed
+                       else ctx.step.forward(img))
+        if new != reach:
+            version += 1
+        return new
+
+    def saturate(reach):
+        while True:
+            before = reach
+            for g in connectors:
+                reach = apply(reach, g)
+            if reach == before:
+                return reach
+
     it = 0
     while True:
         it += 1
         ctx.check_time("reach", {"iterations": it})
         before = reach
-        for g in order:
-            x = reach & g.guard
-            if x == enc.zero:
-                continue
-            img = g.image(x)
-            reach = reach | (ctx.step.forward(img, written.get(g.index)) if composed
-                             else ctx.step.forward(img))
+        reach = saturate(reach)
+        for g in steps:
+            reach = apply(reach, g)
+            if connectors:
+                ctx.check_time("reach", {"iterations": it})
+                reach = saturate(reach)
         if reach == before:
             break
     _set_reach(ctx, reach)
