@@ -99,11 +99,23 @@ class ComposedStep:
         self.aut = aut
         self.parts = [PartStep(enc, p, bits) for p, bits in zip(aut.parts, enc.part_qbits)]
 
-    def back(self, v):
-        """``U(s, q) = v(s, delta(q, s))``: the value of entering ``s`` with automaton state q."""
-        for p in self.parts:
-            v = p.back(v)
+    def back(self, v, parts: tuple[int, ...] | None = None):
+        """``U(s, q) = v(s, delta(q, s))``: the value of entering ``s`` with automaton state q.
+
+        ``parts`` (:meth:`parts_for`): step only these parts, the others kept where they
+        are; equal to the whole step on the successors, by one group, of the product
+        states that have read their own label (every reachable one)."""
+        for i, p in enumerate(self.parts):
+            if parts is None or i in parts:
+                v = p.back(v)
         return v
+
+    def parts_for(self, written) -> tuple[int, ...]:
+        """The parts that a step changing the variables ``written`` can move from a product
+        state that has read its label: those that are not idempotent, or read one of
+        them (an idempotent part that reads none sees the same label again)."""
+        return tuple(i for i, p in enumerate(self.parts)
+                     if p.bits and (not p.idempotent or p.reads & written))
 
     def forward(self, x, changed=None):
         """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``.

@@ -17,7 +17,7 @@ from symsg.progress import report
 
 from .composed import ComposedStep
 from .encoding import Encoding
-from .transitions import Group, ProductStep, build_groups
+from .transitions import Group, ProductStep, build_groups, shape_of
 
 log = logging.getLogger(__name__)
 
@@ -49,10 +49,19 @@ class Context:
             self.accepting = enc.zero
             for q in game.automaton.accepting:
                 self.accepting = self.accepting | enc.q_eq(q)
+        #: per group, the parts of a composed task its step can move
+        #: (:meth:`ComposedStep.parts_for`); None: the whole automaton step
+        self.back_parts: dict[int, tuple[int, ...] | None] = {
+            g.index: (self.step.parts_for(frozenset(shape_of(g))) if game.automaton.parts
+                      else None) for g in self.groups}
         self.reach = None            # set by reach.reachable
         self.game_reach = None
         self.initial_q = self.step.initial(game.initial)
         self.initial = enc.state_add(game.initial, self.initial_q)
+
+    def backs(self, x) -> "BackView":
+        """``step.back(x)`` as each group's successors read it, computed on demand."""
+        return BackView(self, x)
 
     def turn_is(self, player: int):
         return self._turn[player]
@@ -64,3 +73,25 @@ class Context:
 
     def value_at_initial(self, v) -> float:
         return v.eval(self.enc.full_assignment(self.game.initial, self.initial_q))
+
+
+class BackView:
+    """``step.back(x)`` for one set or value ``x``, as each group reads it.
+
+    With a composed task, a group's step moves only some parts (``Context.back_parts``),
+    and stepping only those is cheaper and equal to the whole step on every reachable
+    product state: results are valid there only, and every caller masks them by a
+    subset of the reachable states. One ADD per distinct set of parts, cached.
+    """
+
+    def __init__(self, ctx: Context, x):
+        self.ctx, self.x = ctx, x
+        self._cache: dict = {}
+
+    def of(self, g: Group):
+        key = self.ctx.back_parts[g.index]
+        u = self._cache.get(key)
+        if u is None:
+            step = self.ctx.step
+            u = self._cache[key] = step.back(self.x) if key is None else step.back(self.x, key)
+        return u

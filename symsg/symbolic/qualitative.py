@@ -106,10 +106,10 @@ class _Closure:
             cand = self.opp_states.and_not(x)
             if cand == zero:
                 return x
-            ux = self.ctx.step.back(x)
+            ux = self.ctx.backs(x)
             bad = zero
             for g, gd in self.groups:
-                b = (gd & cand).and_not(self.good_of(g, ux))
+                b = (gd & cand).and_not(self.good_of(g, ux.of(g)))
                 bad = bad | b
             new = cand.and_not(bad)
             if new == zero:
@@ -139,19 +139,18 @@ def chained(ctx: Context, guards, player: int, target, within, good_of, *,
             record: bool = False, phase: str = "prob0"):
     """Least fixpoint ``mu X. T | (within & CPre_good(X))`` by chaining (Gauss-Seidel).
 
-    ``good_of(group, u)`` is the 0/1 set where one choice of ``group`` is good
-    given ``u = step.back(X)``. Instead of one breadth-first layer per
-    iteration, each of ``player``'s groups is applied to the set as it grows
-    (in reverse group order, so that a plan's last step is applied first, in
-    batches of groups changing the same variables, :func:`_batches`) and the
-    opponent's states are closed after every batch that added states.
-    Every state added has a good choice into the set as it was (or, for the
-    opponent, only good choices), so the result is the same least fixpoint,
-    but the iterates are not the exact distance layers of breadth-first search,
-    whose DDs are far larger on pick-and-place (a distance is a min path cover
-    of the objects' positions). The order of addition is a well-founded rank:
-    with ``record`` the group that added a ``player`` state is kept as a
-    choice ADD (1 + group index), the attractor strategy.
+    ``good_of(group, u)`` is the 0/1 set where one choice of ``group`` is good given
+    ``u``, ``step.back(X)`` as the group reads it (``Context.backs``). Instead of one
+    breadth-first layer per iteration, each of ``player``'s groups is applied to the set
+    as it grows (in reverse group order, so that a plan's last step is applied first, in
+    batches of groups changing the same variables, :func:`_batches`) and the opponent's
+    states are closed after every batch that added states. Every state added has a good
+    choice into the set as it was (or, for the opponent, only good choices), so the
+    result is the same least fixpoint, but the iterates are not the exact distance
+    layers of breadth-first search, whose DDs are far larger on pick-and-place (a
+    distance is a min path cover of the objects' positions). The order of addition is a
+    well-founded rank: with ``record`` the group that added a ``player`` state is kept
+    as a choice ADD (1 + group index), the attractor strategy.
 
     ``target`` is expected inside ``within`` (it is kept as given). Returns
     ``(x, sweeps, choice)``.
@@ -175,8 +174,8 @@ def chained(ctx: Context, guards, player: int, target, within, good_of, *,
                 if add == enc.zero:
                     continue
                 if ux is None:
-                    ux = ctx.step.back(x)       # recomputed only after the set grew
-                add = add & good_of(g, ux)
+                    ux = ctx.backs(x)           # recomputed only after the set grew
+                add = add & good_of(g, ux.of(g))
                 if add == enc.zero:
                     continue
                 if added != enc.zero:
@@ -242,14 +241,14 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None, 
     if spoil:
         spoiling = ctx.enc.zero
         if start is not None:
-            uy = ctx.step.back(y)
+            uy = ctx.backs(y)
             spoiling = spoiling_choices(ctx, guards, player, ctx.reach, y,
-                                        lambda g: g.some(uy))
+                                        lambda g: g.some(uy.of(g)))
     outer = inner_total = 0
     while True:
         outer += 1
-        uy = ctx.step.back(y) if uy is None else uy
-        stay = {g.index: g.all(uy) for g in ctx.groups
+        uy = ctx.backs(y) if uy is None else uy
+        stay = {g.index: g.all(uy.of(g)) for g in ctx.groups
                 if (g.index, 0) in guards or (g.index, 1) in guards}
         x, it, choice = chained(ctx, guards, player, t, y,
                                 lambda g, u: stay[g.index] & g.some(u), record=True,
@@ -257,9 +256,9 @@ def almost_sure_strategy(ctx: Context, guards, player: int, target, start=None, 
         inner_total += it
         ux = None
         if spoil and x != y:
-            ux = ctx.step.back(x)
+            ux = ctx.backs(x)
             spoiling = spoiling + spoiling_choices(
-                ctx, guards, player, y, x, lambda g: stay[g.index] & g.some(ux))
+                ctx, guards, player, y, x, lambda g: stay[g.index] & g.some(ux.of(g)))
         if x == y:
             break
         y, uy = x, ux
@@ -305,7 +304,7 @@ def _closed(ctx: Context, guards, player: int, x, target, choice) -> bool:
     not needed.
     """
     enc = ctx.enc
-    ux = ctx.step.back(x)
+    ux = ctx.backs(x)
     live = x.and_not(target)
     mine, theirs = live & ctx.turn_is(player), live & ctx.turn_is(1 - player)
     for g in ctx.groups:
@@ -316,13 +315,13 @@ def _closed(ctx: Context, guards, player: int, x, target, choice) -> bool:
         if gp is not None:
             sel = mine & choice.eq(float(g.index + 1))
             if sel != enc.zero:
-                leaves = g.all(ux)
+                leaves = g.all(ux.of(g))
                 if sel.and_not(leaves) != enc.zero:
                     return False
         if go is not None:
             sel = theirs & go
             if sel != enc.zero:
-                leaves = g.all(ux) if leaves is None else leaves
+                leaves = g.all(ux.of(g)) if leaves is None else leaves
                 if sel.and_not(leaves) != enc.zero:
                     return False
     return True
@@ -342,8 +341,8 @@ def staying_region(ctx: Context, choices, within):
     if not choices:
         return ctx.enc.zero
     while x != ctx.enc.zero:
-        ux = ctx.step.back(x)
-        new = x & disjoin([a & g.all(ux) for g, a in choices], ctx.enc.zero)
+        ux = ctx.backs(x)
+        new = x & disjoin([a & g.all(ux.of(g)) for g, a in choices], ctx.enc.zero)
         if new == x:
             break
         x = new
