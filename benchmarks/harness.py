@@ -18,6 +18,8 @@ into a row; the rows go to ``<stem>.csv`` and ``<stem>.json`` through
   reader can tell a quiet run from a busy one.
 - **Output.** The solver prints one JSON object as its last line (``--json``);
   :func:`last_json` reads it.
+- **Repeats.** :func:`median_row` keeps the median of each time and memory column over
+  repeated runs of one instance.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import csv
 import json
 import os
 import resource
+import statistics
 import subprocess
 import tempfile
 import time
@@ -166,3 +169,20 @@ def read_csv(path: Path) -> list[dict]:
         return []
     with path.open(encoding="utf-8") as fh:
         return list(csv.DictReader(line for line in fh if not line.startswith("#")))
+
+
+def median_row(runs: list[dict], columns: list[str]) -> dict:
+    """One row for repeated runs of an instance: the last successful one, its time
+    (``time_*``) and memory (``*_rss_mb``) columns the medians over the successful runs,
+    and ``repeats``, the number of runs."""
+    row = dict(runs[-1])
+    ok = [r for r in runs if r.get("status") == "ok"]
+    if ok:
+        row = dict(ok[-1])
+    for k in columns:
+        if k.startswith("time_") or k.endswith("_rss_mb"):
+            vals = [r[k] for r in ok if isinstance(r.get(k), (int, float))]
+            if vals:
+                row[k] = statistics.median(vals)
+    row["repeats"] = len(runs)
+    return row

@@ -34,7 +34,6 @@ import argparse
 import json
 import math
 import re
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -318,17 +317,7 @@ def mark_agreement(rows: list[dict]) -> None:
 
 
 def median_row(runs: list[dict]) -> dict:
-    row = dict(runs[-1])
-    ok = [r for r in runs if r.get("status") == "ok"]
-    if ok:
-        row = dict(ok[-1])
-    for k in COLUMNS:
-        if k.startswith("time_") or k.endswith("_rss_mb"):
-            vals = [r[k] for r in ok if isinstance(r.get(k), (int, float))]
-            if vals:
-                row[k] = statistics.median(vals)
-    row["repeats"] = len(runs)
-    return row
+    return harness.median_row(runs, COLUMNS)
 
 
 # ---------------------------------------------------------------- the sweep

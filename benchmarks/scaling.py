@@ -6,7 +6,7 @@ Usage::
     python benchmarks/scaling.py --sizes 3x7,5x9 --scenarios 1to1,prob --timeout 120
     python benchmarks/scaling.py --sizes 3x7 --scenarios lost --engines symbolic,explicit
     python benchmarks/scaling.py --sizes 3x7,5x8 --scenarios lost \
-        --engines symbolic,symbolic-sound --out scaling-sound   # certified against plain
+        --engines symbolic,symbolic-sound --repeat 3 --out scaling-sound  # certified/plain
     python benchmarks/scaling.py --one 5x9 1to1 object-major   # one instance, prints JSON
 
 Each instance runs in a subprocess (``--one``) with a wall-clock timeout and an
@@ -172,33 +172,48 @@ COLUMNS = (["instance", "objects", "locations", "scenario", "order", "engine", "
             "status", "value", "lower", "upper", "states", "choices", "transitions",
             "product_states", "iterations", "time_total_s", "time_ir_s"]
            + [f"time_{p}_s" for p in PHASES] + ["dd_nodes", "peak_rss_mb", "cpu_s", "wall_s",
-                                                  "load_avg"])
+                                                  "load_avg", "repeats", "time_total_runs_s"])
 
 
-def sweep(sizes, scenarios, orders, engines, timeout, memory, out_stem):
+def _run(size, scenario, order, engine, timeout, memory) -> dict:
+    """One child run of ``--one``, as a row (status timeout/memory/error when it fails)."""
+    objective = "pmax"
+    cmd = [sys.executable, str(Path(__file__)), "--one", size, scenario, order, engine,
+           objective]
+    row = {"instance": f"{scenario}-{size}", "scenario": scenario, "order": order,
+           "engine": engine, "objective": objective, "load_avg": harness.load_average()}
+    p = harness.run_child(cmd, timeout, memory,
+                          env={**os.environ, "PYTHONPATH": str(HERE.parent)})
+    data = harness.last_json(p.stdout) if p.returncode == 0 else None
+    if p.killed:
+        row["status"] = "timeout"
+    elif data is not None:
+        row.update(data)
+    else:
+        row["status"] = "memory" if "Memory" in p.stderr else "error"
+        sys.stderr.write(p.stderr[-2000:])
+    row["wall_s"] = round(p.wall_s, 2)
+    return row
+
+
+def sweep(sizes, scenarios, orders, engines, timeout, memory, out_stem, repeat=1):
+    """Every instance with every engine; with ``repeat``, the engines take turns for
+    ``repeat`` rounds (so that they share the machine's load) and each row holds the
+    medians (``harness.median_row``)."""
     RESULTS.mkdir(parents=True, exist_ok=True)
     rows = []
     for scenario in scenarios:
         for size in sizes:
             for order in orders:
+                runs: dict[str, list] = {e: [] for e in engines}
+                for _ in range(repeat):
+                    for engine in engines:
+                        runs[engine].append(_run(size, scenario, order, engine, timeout,
+                                                 memory))
                 for engine in engines:
-                    objective = "pmax"
-                    cmd = [sys.executable, str(Path(__file__)), "--one", size, scenario, order,
-                           engine, objective]
-                    row = {"instance": f"{scenario}-{size}", "scenario": scenario,
-                           "order": order, "engine": engine, "objective": objective,
-                           "load_avg": harness.load_average()}
-                    p = harness.run_child(cmd, timeout, memory,
-                                          env={**os.environ, "PYTHONPATH": str(HERE.parent)})
-                    data = harness.last_json(p.stdout) if p.returncode == 0 else None
-                    if p.killed:
-                        row["status"] = "timeout"
-                    elif data is not None:
-                        row.update(data)
-                    else:
-                        row["status"] = "memory" if "Memory" in p.stderr else "error"
-                        sys.stderr.write(p.stderr[-2000:])
-                    row["wall_s"] = round(p.wall_s, 2)
+                    row = harness.median_row(runs[engine], COLUMNS)
+                    row["time_total_runs_s"] = json.dumps(
+                        [r.get("time_total_s") for r in runs[engine]])
                     print(json.dumps({k: row.get(k) for k in
                                       ("instance", "order", "engine", "status", "value",
                                        "states", "wall_s", "time_total_s")}), flush=True)
@@ -224,12 +239,15 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=900)
     ap.add_argument("--memory", type=float, default=20, help="GiB per instance")
     ap.add_argument("--out", default="scaling")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs per instance and engine, taking turns (medians kept)")
     args = ap.parse_args(argv)
     if args.one:
         print(json.dumps(run_one(*args.one)))
         return
     sweep(args.sizes.split(","), args.scenarios.split(","), args.orders.split(","),
-          args.engines.split(","), args.timeout, int(args.memory * (1 << 30)), args.out)
+          args.engines.split(","), args.timeout, int(args.memory * (1 << 30)), args.out,
+          args.repeat)
 
 
 if __name__ == "__main__":

@@ -369,9 +369,14 @@ def test_scaling_runner_rows_through_the_harness(tmp_path):
     count is the reference enumerator's, and the two engines' certified intervals meet."""
     stem = tmp_path / "scaling"            # an absolute stem puts the files under tmp_path
     SCALING.main(["--sizes", "2x5", "--scenarios", "lost", "--timeout", "120",
-                  "--engines", "explicit-sound,symbolic-sound", "--out", str(stem)])
+                  "--engines", "explicit-sound,symbolic-sound", "--repeat", "2",
+                  "--out", str(stem)])
     rows = {r["engine"]: r for r in _rows(stem.with_suffix(".csv"))}
     assert set(rows) == {"explicit-sound", "symbolic-sound"}
+    for r in rows.values():        # two runs each, the row's time their median
+        runs = json.loads(r["time_total_runs_s"])
+        assert int(r["repeats"]) == len(runs) == 2
+        assert float(r["time_total_s"]) == pytest.approx(sum(runs) / 2, abs=1e-6)
     ref = R.counts(R.pickplace(2, 5, "prob", lost=0.02))
     for r in rows.values():
         assert r["status"] == "ok" and int(r["states"]) == ref.states
