@@ -101,15 +101,16 @@ def optimal(ctx: Context, v, guards, maxer: int, reward: bool, tol: float):
     costs) of the best choice's, ``B(v)``. Compared with ``B(v)`` rather than with ``v``,
     a state keeps an optimal choice when the iterate is not a fixpoint to within ``tol``
     (plain iteration stops when successive iterates differ by epsilon, which may exceed
-    ``tol``)."""
+    ``tol``). Exact on the reachable product states (``Context.backs``), where every
+    caller uses them."""
     m = ctx.m
-    u = ctx.step.back(v)
+    u = ctx.backs(v)
     qs, best = [], [None, None]
     for g in ctx.groups:
         pair = [guards.get((g.index, p)) for p in (0, 1)]
         if pair[0] is None and pair[1] is None:
             continue
-        q = q_value(g, u, reward)
+        q = q_value(g, u.of(g), reward)
         qs.append((g, pair, q))
         for p in (0, 1):
             if pair[p] is not None:
