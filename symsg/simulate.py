@@ -20,7 +20,7 @@ from typing import Callable, TextIO
 
 from symsg.errors import InputError
 from symsg.model import semantics as sem
-from symsg.model.ir import HUMAN, ROBOT, Game
+from symsg.model.ir import ROBOT, Game
 
 HUMAN_MODELS = ("random", "adversarial", "interactive")
 

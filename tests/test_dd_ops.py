@@ -145,6 +145,7 @@ def test_restrict(nt, data):
     m = manager()
     f, a = build(m, t), brute(t, n)
     g = f.restrict(part)
+    assert f.restrict(m.assignment_add(part)) == g     # the prebuilt cube: the same cofactor
     assert not set(g.support()) & set(part)
     want = np.array([a[sum(((part.get(i, (k >> i) & 1)) << i) for i in range(n))] for k in range(1 << n)])
     assert close(to_array(g, n), want)

@@ -308,11 +308,13 @@ def certified_table() -> str:
 
 def scaling_sound_table() -> str:
     """Symbolic certified (interval iteration) against plain iteration, engine only."""
-    rows = read("scaling-sound")
-    cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,3x13,4x8,4x10,4x11,5x8,5x9,3x25,"
-           "3x30 --scenarios lost --engines symbolic,symbolic-sound --out scaling-sound")
-    if rows is None:
+    small, large = read("scaling-sound"), read("scaling-sound-large")
+    cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,3x13,4x8,4x10,4x11 --scenarios "
+           "lost --engines symbolic,symbolic-sound --repeat 3 --out scaling-sound; the same "
+           "with --sizes 5x8,5x9,3x25,3x30 --out scaling-sound-large, one run each")
+    if small is None and large is None:
         return missing(cmd)
+    rows = (small or []) + (large or [])
     idx = by(rows, "instance", "engine")
     out = []
     for (inst, eng), r in sorted(idx.items(), key=lambda kv: (

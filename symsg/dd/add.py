@@ -456,11 +456,16 @@ class Add:
 
     # ---- substitutions --------------------------------------------------------------------
 
-    def restrict(self, assignment: Mapping[int, int]) -> "Add":
-        """Cofactor by a partial assignment ``{variable index: 0 or 1}``."""
+    def restrict(self, assignment: "Mapping[int, int] | Add") -> "Add":
+        """Cofactor by a partial assignment ``{variable index: 0 or 1}``, or by its 0/1 ADD
+        (``Manager.assignment_add``), built once where the same cofactor recurs."""
+        m = self._m
+        if assignment.__class__ is Add:
+            if assignment._m is not m:  # type: ignore[union-attr]
+                raise ValueError("cannot combine ADDs of different managers")
+            return _wrap(m, _cofactor(m._ptr, self._n, assignment._n), self._b)  # type: ignore[union-attr]
         if not assignment:
             return self
-        m = self._m
         cube = m._cube_node(list(assignment), [int(bool(v)) for v in assignment.values()])
         try:
             return _wrap(m, _cofactor(m._ptr, self._n, cube), self._b)

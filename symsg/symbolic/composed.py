@@ -29,7 +29,8 @@ class PartStep:
             self.by_src.setdefault(src, []).append((dst, enc.expr(guard)))
         w = len(bits)
         self._eq = [enc.cube_bits(bits, q, w) for q in range(part.num_states)]
-        self._assign = [enc.assignment_bits(bits, q, w) for q in range(part.num_states)]
+        self._assign = [enc.m.assignment_add(enc.assignment_bits(bits, q, w))
+                        for q in range(part.num_states)]
         #: the game variables the part's guards read
         self.reads = frozenset().union(*(ir.variables_of(g) for _, _, g in part.transitions))
         self.idempotent = self._idempotent()

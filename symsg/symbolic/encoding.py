@@ -181,6 +181,7 @@ class Encoding:
         self.zero = manager.false
         self._eq_cache: dict = {}
         self._expr_cache: dict = {}
+        self._q_cubes: dict = {}
         self.valid = self._validity()
         log.info("encoding: %d state variables -> %d state bits (+%d primed), %d automaton bits, "
                  "order %s", len(game.variables), len(self.state_bits), len(self.next_bits),
@@ -220,6 +221,13 @@ class Encoding:
 
     def q_assign(self, q: int) -> dict[int, int]:
         return self.assignment_bits(self.qbits, q, self.qbits_n)
+
+    def q_assign_cube(self, q: int):
+        """:meth:`q_assign` as a 0/1 ADD for ``restrict``, cached."""
+        f = self._q_cubes.get(q)
+        if f is None:
+            f = self._q_cubes[q] = self.m.assignment_add(self.q_assign(q))
+        return f
 
     def expr(self, e: ir.Expr):
         """0/1 ADD of an IR expression over the current state bits."""

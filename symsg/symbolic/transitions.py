@@ -81,6 +81,8 @@ class Effect:
             for var, ((_, val),) in assigns:
                 self.cofactor.update(enc.assignment_bits(enc.bits[var].cur, val, enc.nbits[var]))
                 self.new_cube = self.new_cube & enc.eq(var, val)
+            #: the cofactor as a 0/1 ADD, built once (``pre`` runs it many times per sweep)
+            self.cofactor_cube = enc.m.assignment_add(self.cofactor)
         else:
             self.swap = {}
             for c, n in zip(self.cur_bits, self.nxt_bits):
@@ -182,7 +184,7 @@ class Effect:
         if not self.vars:
             return f
         if self.simple:
-            return f.restrict(self.cofactor)
+            return f.restrict(self.cofactor_cube)
         cases = self.cases if self.cases is not None else self.pre_cases
         if cases is not None:
             # the conditions are disjoint, so the terms have disjoint supports: "+" joins
@@ -190,7 +192,7 @@ class Effect:
             boolean = f.is_boolean_known
             out = None
             for cond, eff in cases:
-                g = cond & f.restrict(eff.cofactor)
+                g = cond & f.restrict(eff.cofactor_cube)
                 out = g if out is None else (out | g if boolean else out + g)
             return self.enc.zero if out is None else out      # no case: empty care set
         return (f.permute(self.swap) * self.relation).sum_abstract(self._nxt_vars)
@@ -542,7 +544,7 @@ class ProductStep:
             for dst, g in self.by_src.get(0, []):
                 f = f + g * v
             return f
-        cof = {dst: v.restrict(enc.q_assign(dst)) for dst in range(self.aut.num_states)}
+        cof = {dst: v.restrict(enc.q_assign_cube(dst)) for dst in range(self.aut.num_states)}
         out = enc.zero
         for src, trans in self.by_src.items():
             part = enc.zero
@@ -558,7 +560,7 @@ class ProductStep:
             return x
         out = enc.zero
         for src, trans in self.by_src.items():
-            xs = x.restrict(enc.q_assign(src))
+            xs = x.restrict(enc.q_assign_cube(src))
             for dst, g in trans:
                 out = out | (xs & g & enc.q_eq(dst))
         return out
