@@ -284,12 +284,28 @@ def pickplace_spec(n: int, locations: int) -> str:
                   ("goalcleaned", cleaned)], "F(goalterm & goalcleaned)", header)
 
 
+def pickplace_per_object_spec(n: int, locations: int) -> str | None:
+    """A task with one goal per object, ``F (at o0 l2) & ... & F (at o(n-1) l(n+1))``: a
+    conjunction whose minimal DFA has 2**n states (symsg composes it), or None if some
+    object has no goal location."""
+    goal = _pp_goal_atoms(n, locations)
+    if goal is None:
+        return None
+    return _defs([], " & ".join(f"F {a}" for a in goal),
+                 "Every object i at location i+2 at some point (not necessarily together).")
+
+
 def pickplace(n: int, locations: int, scenario: str = "1to1",
               lost: str | Fraction | None = None) -> Files:
-    """``{file name: text}`` of one pick-and-place instance (5.1; 6 when ``lost`` is given)."""
-    return {"domain.pddl": pickplace_domain(scenario, lost),
-            "problem.pddl": pickplace_problem(n, locations, scenario, lost),
-            "spec.ltlf": pickplace_spec(n, locations)}
+    """``{file name: text}`` of one pick-and-place instance (5.1; 6 when ``lost`` is given),
+    with the per-object task as ``spec-per-object.ltlf`` where every object has a goal."""
+    files = {"domain.pddl": pickplace_domain(scenario, lost),
+             "problem.pddl": pickplace_problem(n, locations, scenario, lost),
+             "spec.ltlf": pickplace_spec(n, locations)}
+    per_object = pickplace_per_object_spec(n, locations)
+    if per_object is not None:
+        files["spec-per-object.ltlf"] = per_object
+    return files
 
 
 # ---------------------------------------------------------------- deadlock (5.2)

@@ -99,8 +99,14 @@ class Task:
     objective: str | None   # None: the CLI's default (the problem's metric, else pmax)
 
 
-def family_tasks(family: str, objective: str | None) -> list[Task]:
-    """The tasks of a family; ``objective`` (from --objective) replaces the defaults."""
+#: --tasks of the pick-and-place families: the paper's task, or one F goal per object
+PICKPLACE_TASKS = {"paper": "spec.ltlf", "per-object": "spec-per-object.ltlf"}
+
+
+def family_tasks(family: str, objective: str | None,
+                 pickplace_tasks: tuple[str, ...] = ("paper",)) -> list[Task]:
+    """The tasks of a family; ``objective`` (from --objective) replaces the defaults;
+    ``pickplace_tasks`` names the pick-and-place tasks (:data:`PICKPLACE_TASKS`)."""
     if family == "tictactoe":
         tasks = [Task("robotwin-pmax", "spec.ltlf", "pmax"),
                  Task("humanwin-pmin", "spec-humanwin.ltlf", "pmin")]
@@ -110,7 +116,11 @@ def family_tasks(family: str, objective: str | None) -> list[Task]:
     if family == "deadlock":
         objs = [objective] if objective else ["rmin", "pmax"]
         return [Task(o, "spec.ltlf", o) for o in objs]
-    return [Task(objective or "pmax", "spec.ltlf", objective or "pmax")]
+    obj = objective or "pmax"
+    if family.startswith("pickplace") and tuple(pickplace_tasks) != ("paper",):
+        return [Task(obj if t == "paper" else f"{t}-{obj}", PICKPLACE_TASKS[t], obj)
+                for t in pickplace_tasks]
+    return [Task(obj, "spec.ltlf", obj)]
 
 
 def instance_name(family: str, size: str, scenario: str, lost: float) -> str:
@@ -331,6 +341,9 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--scenarios", default="1to1,prob", help="pickplace: 1to1,prob")
     ap.add_argument("--lost", type=float, default=0.02, help="pickplace-lost: P (default 0.02)")
     ap.add_argument("--engines", default="symbolic,explicit")
+    ap.add_argument("--tasks", default="paper",
+                    help="pickplace families: paper (F goal), per-object (one F goal per "
+                         "object, composed), or both comma-separated")
     ap.add_argument("--objective", choices=["pmax", "pmin", "rmin", "rmax"],
                     help="passed to symsg solve (default: the family's tasks)")
     mode = ap.add_mutually_exclusive_group()
@@ -357,7 +370,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
     family = args.family
     stem = args.out or family
     results = Path(args.results_dir)
@@ -368,7 +382,11 @@ def main(argv=None) -> int:
         (["prob"] if family == "pickplace-lost" else ["-"])
     engines = args.engines.split(",")
     memory = parse_size(args.memory) if args.memory else None
-    tasks = family_tasks(family, args.objective)
+    unknown = set(args.tasks.split(",")) - set(PICKPLACE_TASKS)
+    if unknown:
+        parser.error(f"--tasks: unknown {', '.join(sorted(unknown))}; "
+                 f"expected {', '.join(PICKPLACE_TASKS)}")
+    tasks = family_tasks(family, args.objective, tuple(args.tasks.split(",")))
     extra = args.extra.split()
     if args.unsound:
         extra.append("--unsound")

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import pytest
 
+import generate as GEN
 import harness as HARNESS
 import hybrid as HYBRID
 import plot as PLOT
@@ -239,6 +240,19 @@ def test_tasks_of_each_family():
     assert [t.spec for t in RUN.family_tasks("tictactoe", None)] == ["spec.ltlf", "spec-humanwin.ltlf"]
     assert [t.objective for t in RUN.family_tasks("deadlock", None)] == ["rmin", "pmax"]
     assert [t.objective for t in RUN.family_tasks("pickplace", "rmax")] == ["rmax"]
+    both = RUN.family_tasks("pickplace", None, ("paper", "per-object"))
+    assert [(t.name, t.spec) for t in both] == [("pmax", "spec.ltlf"),
+                                                ("per-object-pmax", "spec-per-object.ltlf")]
+
+
+def test_per_object_task_is_a_conjunction_of_each_objects_goal(tmp_path):
+    """The generated per-object spec names exactly the problem's goal atoms, one F each."""
+    files = GEN.pickplace(3, 7)
+    spec = files["spec-per-object.ltlf"].splitlines()[-1]
+    assert spec == "F (at o0 l2) & F (at o1 l3) & F (at o2 l4)"
+    goal = files["problem.pddl"].split("(:goal")[1]
+    assert all(f"(at o{i} l{i + 2})" in goal for i in range(3))
+    assert "spec-per-object.ltlf" not in GEN.pickplace(3, 5)     # o2 has no goal location
 
 
 def test_sound_rows_agree_when_their_intervals_meet():
