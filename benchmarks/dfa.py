@@ -27,6 +27,7 @@ import json
 import multiprocessing as mp
 import os
 import pathlib
+import queue
 import signal
 import time
 
@@ -99,23 +100,39 @@ def _measure_theirs(text: str, out) -> None:
     out.put({"ltlf2dfa_s": None if t is None else round(t, 4), "ltlf2dfa_states": states})
 
 
-def measure(text: str, timeout: float, target=_measure) -> dict:
+def measure(text: str, timeout: float, target=_measure, own_group: bool = False) -> dict:
+    """``target(text, queue)`` in a child process for at most ``timeout`` seconds: the dict
+    it puts on the queue, with ``status`` ok, timeout or ``exit N``. The result is read
+    before the child is joined (a child cannot exit while a large result is still in the
+    pipe); a child that calls ``os.setsid`` (``own_group``) is killed with its group."""
     out = mp.Queue()
     p = mp.Process(target=target, args=(text, out))
     p.start()
-    p.join(timeout)
-    if p.is_alive():
+    deadline = time.perf_counter() + timeout
+    result = None
+    while result is None and time.perf_counter() < deadline:
         try:
-            os.killpg(p.pid, signal.SIGKILL) if target is _measure_theirs else p.terminate()
-        except ProcessLookupError:
-            pass
+            result = out.get(timeout=0.05)
+        except queue.Empty:
+            if not p.is_alive() and out.empty():
+                break
+    if result is None:
+        if p.is_alive():
+            try:
+                if own_group or target is _measure_theirs:
+                    os.killpg(p.pid, signal.SIGKILL)
+                else:
+                    p.terminate()
+            except ProcessLookupError:
+                pass
+            p.join()
+            return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
+                    "status": "timeout"}
         p.join()
         return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
-                "status": "timeout"}
-    if p.exitcode != 0:
-        return {"dfa_s": None, "json_s": None, "states": None, "transitions": None,
                 "status": f"exit {p.exitcode}"}
-    return {**out.get(), "status": "ok"}
+    p.join()
+    return {**result, "status": "ok"}
 
 
 def main() -> None:
