@@ -4,8 +4,10 @@
 rejecting} and split blocks until stable; two states stay together while
 their transition functions, with every target renamed to its block, are the
 same. That renamed function is a letter diagram, hash-consed, so the
-signature of a state is one node id and a round costs one look-up per
-diagram node; no letter is ever enumerated. On a complete DFA whose states
+signature of a state is one node id and costs one look-up per diagram node;
+no letter is ever enumerated. A round renames only the diagrams of states
+with a target that changed block in the round before (the others' signatures
+stand), so the rounds after the first cost what the splits touch. On a complete DFA whose states
 are all reachable, the stable partition is the Myhill-Nerode equivalence, so
 the quotient is the minimal DFA (Moore, "Gedanken-experiments on sequential
 machines", 1956).
@@ -32,18 +34,42 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     d = aut.diagrams
     n = aut.num_states
     block = [1 if acc else 0 for acc in aut.accepting]
-    count = len(set(block))
+    # a block keeps its number while it splits (its first part does), so that only the
+    # predecessors of states that changed block need a new signature in the next round
+    preds: list[list[int]] = [[] for _ in range(n)]
+    below: dict[int, frozenset[int]] = {}
+    for s in range(n):
+        for t in _leaves(d, aut.delta[s], below):
+            preds[t].append(s)
+    signature = [0] * n
+    dirty = range(n)
     rounds = 0
-    while True:
+    while dirty:
         rounds += 1
         memo: dict[int, int] = {}
         rename = block.__getitem__
-        numbering: dict[tuple[int, int], int] = {}
-        block = [numbering.setdefault((block[s], d.relabel(aut.delta[s], rename, memo)),
-                                      len(numbering)) for s in range(n)]
-        if len(numbering) == count:
-            break
-        count = len(numbering)
+        for s in dirty:
+            signature[s] = d.relabel(aut.delta[s], rename, memo)
+        number: dict[tuple[int, int], int] = {}
+        kept: set[int] = set()
+        moved = []
+        fresh = max(block) + 1
+        for s in range(n):
+            key = (block[s], signature[s])
+            b = number.get(key)
+            if b is None:
+                if block[s] in kept:
+                    b = fresh
+                    fresh += 1
+                else:
+                    b = block[s]
+                    kept.add(b)
+                number[key] = b
+            if b != block[s]:
+                moved.append(s)
+        for s in moved:
+            block[s] = number[(block[s], signature[s])]
+        dirty = sorted({p for t in moved for p in preds[t]})
     # quotient, renumbered in the order the targets are first met from the initial block
     rep: dict[int, int] = {}
     for s in range(n):
@@ -68,6 +94,17 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     accepting = [aut.accepting[rep[b]] for b in order]
     log.info("minimise: %d -> %d states in %d rounds", n, len(order), rounds)
     return LetterAutomaton(d, aut.atoms, delta, accepting)
+
+
+def _leaves(d, root: int, memo: dict[int, frozenset[int]]) -> frozenset[int]:
+    """The states diagram ``root`` leads to (``memo``: the same for every node seen)."""
+    if root < 0:
+        return frozenset((-1 - root,))
+    r = memo.get(root)
+    if r is None:
+        _, lo, hi = d.nodes[root]
+        r = memo[root] = _leaves(d, lo, memo) | _leaves(d, hi, memo)
+    return r
 
 
 def product(a: LetterAutomaton, b: LetterAutomaton, conjunction: bool = True
