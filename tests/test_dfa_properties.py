@@ -30,6 +30,11 @@ def test_dfa_accepts_exactly_the_models(f, ts):
 
 @given(formulas(4, ("a", "b", "c")))
 def test_dfa_is_complete_deterministic_and_minimal(f):
+    check_complete_and_minimal(f)
+
+
+def check_complete_and_minimal(f):
+    """ltlf_to_dfa(f) is complete, deterministic, reachable in BFS order and minimal."""
     dfa = ltlf_to_dfa(f)
     alphabet = list(letters(dfa.atoms))
     delta = {}
@@ -108,3 +113,34 @@ def test_syntactic_implication_is_sound(pair, ts):
     for t in ts:
         for i in range(len(t)):
             assert not holds(f, t, i) or holds(g, t, i), (to_text(f), to_text(g), t, i)
+
+
+def _distributed(sub):
+    """``G``/``X``/``WX`` over a conjunction, ``F``/``X``/``WX`` over a disjunction,
+    nested: the shapes that junction_parts splits."""
+    conj = st.lists(sub, min_size=2, max_size=3).map(lambda xs: LAnd(tuple(xs)))
+    disj = st.lists(sub, min_size=2, max_size=3).map(lambda xs: LOr(tuple(xs)))
+    over_and = st.one_of(*(conj.map(c) for c in (LAlways, LNext, LWeakNext)))
+    over_or = st.one_of(*(disj.map(c) for c in (LEventually, LNext, LWeakNext)))
+    return st.one_of(over_and, over_or)
+
+
+_SPLITTABLE = st.recursive(formulas(1, ("a", "b", "c")), _distributed, max_leaves=6)
+
+
+@given(_SPLITTABLE, st.lists(traces(("a", "b", "c")), min_size=1, max_size=8))
+def test_junction_parts_mean_the_formula(f, ts):
+    from symsg.logic.dfa import junction_parts
+    for conjunction, junction in ((True, LAnd), (False, LOr)):
+        parts = junction_parts(f, conjunction)
+        whole = parts[0] if len(parts) == 1 else junction(tuple(parts))
+        for t in ts:
+            assert holds(whole, t) == holds(f, t), (to_text(f), conjunction, t)
+
+
+@given(_SPLITTABLE, st.lists(traces(("a", "b", "c")), min_size=1, max_size=8))
+def test_split_formulas_give_the_minimal_dfa_of_their_models(f, ts):
+    dfa = ltlf_to_dfa(f)
+    for t in ts:
+        assert dfa.accepts(t) == holds(f, t), (to_text(f), t)
+    check_complete_and_minimal(f)

@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 from symsg.errors import InputError
 from symsg.logic.diagrams import Diagrams, LetterAutomaton
 from symsg.logic.guards import GuardPrinter
-from symsg.logic.ltlf_ast import Formula, LAnd, LOr, atoms, eval_prop
+from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LEventually, LNext, LOr, LWeakNext,
+                                  atoms, eval_prop)
 from symsg.logic.minimise import minimise, product
 from symsg.logic.progression import Progression, atom_manager, progression_automaton
 from symsg.logic.simplify import nnf, simplify
@@ -81,25 +82,54 @@ class DFA:
         return q in self.accepting
 
 
+#: the unary operators that distribute over a conjunction / a disjunction
+_OVER_AND = (LAlways, LNext, LWeakNext)
+_OVER_OR = (LEventually, LNext, LWeakNext)
+
+
+def junction_parts(formula: Formula, conjunction: bool) -> list[Formula]:
+    """The conjuncts (disjuncts) of ``formula`` with ``G``, ``X`` and ``WX`` (``F``,
+    ``X`` and ``WX``) distributed over them: ``X G (a & b) & c`` has the conjuncts
+    ``X G a``, ``X G b`` and ``c``.
+
+    Each part gets its own small minimal DFA. Progressing ``G (a1 -> X b1 & ... &
+    an -> X bn)`` as one formula builds step diagrams that test every atom before any
+    obligation, whose size grows with the combinations of the ai; the parts' products
+    (:func:`minimal_automaton`) never hold more than the reachable pairs of two minimal
+    DFAs.
+    """
+    junction, over = (LAnd, _OVER_AND) if conjunction else (LOr, _OVER_OR)
+    if isinstance(formula, junction):
+        return [p for g in formula.args for p in junction_parts(g, conjunction)]
+    if isinstance(formula, over):
+        inner = junction_parts(formula.arg, conjunction)
+        if len(inner) > 1:
+            return [type(formula)(g) for g in inner]
+    return [formula]
+
+
 def minimal_automaton(formula: Formula, atoms: tuple[str, ...], bdd=None, var_of=None,
                       diagrams: Diagrams | None = None, prefix: str = "t") -> LetterAutomaton:
     """The minimal DFA of an NNF-simplified formula over ``atoms`` (sorted; level i = atoms[i]).
 
-    A top-level conjunction (disjunction) is the minimised product of its
-    arguments' minimal DFAs, folded one argument at a time, smallest first
+    A top-level conjunction (disjunction), with ``G``/``X``/``WX`` (``F``/``X``/``WX``)
+    distributed over it (:func:`junction_parts`), is the minimised product of its
+    parts' minimal DFAs, folded one part at a time, smallest first
     (:mod:`symsg.logic.minimise`); anything else is progressed as a whole.
     """
     if bdd is None:
         bdd, var_of = atom_manager(atoms)
     diagrams = Diagrams() if diagrams is None else diagrams
-    if isinstance(formula, (LAnd, LOr)) and len(formula.args) > 1:
-        parts = [minimal_automaton(g, atoms, bdd, var_of, diagrams, f"{prefix}{i}_")
-                 for i, g in enumerate(formula.args)]
-        parts.sort(key=lambda p: p.num_states)
-        aut = parts[0]
-        for p in parts[1:]:
-            aut = minimise(product(aut, p, conjunction=isinstance(formula, LAnd)))
-        return aut
+    for conjunction in (True, False):
+        args = junction_parts(formula, conjunction)
+        if len(args) > 1:
+            parts = [minimal_automaton(g, atoms, bdd, var_of, diagrams, f"{prefix}{i}_")
+                     for i, g in enumerate(args)]
+            parts.sort(key=lambda p: p.num_states)
+            aut = parts[0]
+            for p in parts[1:]:
+                aut = minimise(product(aut, p, conjunction=conjunction))
+            return aut
     prog = Progression(bdd, var_of, formula, prefix)
     return minimise(progression_automaton(prog, atoms, diagrams))
 
