@@ -8,7 +8,8 @@ a timeout:
 
 - symsg: parse, automaton (simplification, progression and minimisation, the product
   of the parts for a top-level conjunction) and guards, what ``symsg dfa`` does; with
-  ``--task``, also the task construction of ``symsg info`` (``task_automata``);
+  ``--task``, where that does not finish, the task construction of ``symsg info``
+  (``task_automata``: one minimal DFA per top-level conjunct, composed in the game);
 - LTLf2DFA + MONA, where both are installed (optional, never a dependency).
 
 Where both finish, the two minimal DFAs are compared: their state counts, and their
@@ -130,15 +131,34 @@ def _measure_task(text: str, out) -> None:
     _measure_symsg(text, out, task=True)
 
 
-def _measure_mona(text: str, out) -> None:
+def _measure_mona(text: str, out, timeout: float = 3600.0) -> None:
+    """LTLf2DFA's translation to MONA and MONA itself, timed together.
+
+    MONA runs under :func:`harness.run_child` in this child's own process group (the
+    parent's timeout kills both), from a temporary file: LTLf2DFA's ``to_dfa`` would run
+    it in a session of its own, which outlives a kill, with a fixed 30 s limit of its own.
+    """
     import os
     import sys
-    os.setsid()                  # own process group: a timeout also ends MONA
+    import tempfile
+    os.setsid()
     here = str(pathlib.Path(__file__).parent.resolve())
     sys.path[:] = [p for p in sys.path if str(pathlib.Path(p or ".").resolve()) != here]
+    from ltlf2dfa.ltlf2dfa import MonaProgram, output2dot
     from ltlf2dfa.parser.ltlf import LTLfParser
     t0 = time.perf_counter()
-    dot = LTLfParser()(text).to_dfa()
+    program = MonaProgram(LTLfParser()(text)).mona_program()
+    with tempfile.NamedTemporaryFile("w", suffix=".mona", delete=False) as fh:
+        fh.write(program)
+    try:
+        child = harness.run_child(["mona", "-q", "-u", "-w", fh.name], timeout)
+    finally:
+        os.unlink(fh.name)
+    if child.killed or child.returncode != 0 or "DFA for formula" not in child.stdout \
+            and "unsatisfiable" not in child.stdout:
+        out.put({"ltlf2dfa_s": None, "dot": "", "error": harness.last_line(child.stderr)})
+        return
+    dot = output2dot(child.stdout.strip())
     out.put({"ltlf2dfa_s": round(time.perf_counter() - t0, 4), "dot": dot})
 
 
@@ -235,7 +255,7 @@ def run_one(group: str, path: pathlib.Path, args, use_mona: bool) -> dict:
            "load_avg": harness.load_average()}
     ours = _child(text, args.timeout, _measure_symsg)
     row.update({k: v for k, v in ours.items() if k != "json"})
-    if args.task:
+    if args.task and ours["status"] != "ok":
         t = _child(text, args.timeout, _measure_task)
         row.update({"task_status": t["status"], "task_s": t.get("task_s"),
                     "task_parts": t.get("task_parts"), "task_composed": t.get("task_composed")})
@@ -245,8 +265,9 @@ def run_one(group: str, path: pathlib.Path, args, use_mona: bool) -> dict:
         row["ltlf2dfa_s"] = theirs.get("ltlf2dfa_s")
         if theirs["status"] == "ok":
             row["ltlf2dfa_states"] = mona_states(theirs["dot"])
-            if not row["ltlf2dfa_states"]:          # MONA failed; LTLf2DFA printed no DFA
+            if not row["ltlf2dfa_states"]:          # MONA failed or ran out of memory
                 row["ltlf2dfa_status"] = theirs["status"] = "error"
+                row["ltlf2dfa_s"] = None
         if ours["status"] == "ok" and theirs["status"] == "ok":
             row["states_agree"] = states_agree(row["states"], theirs["dot"])
             if ours.get("json") is not None and args.traces:
@@ -269,7 +290,8 @@ def main() -> None:
     ap.add_argument("--per-folder", type=int, default=3)
     ap.add_argument("--traces", type=int, default=200)
     ap.add_argument("--match", default="", help="only files whose path contains this")
-    ap.add_argument("--task", action="store_true", help="also time task_automata")
+    ap.add_argument("--task", action="store_true",
+                    help="time task_automata where the whole DFA does not finish")
     ap.add_argument("--no-ltlf2dfa", action="store_true")
     ap.add_argument("--out", type=pathlib.Path, default=RESULTS / "syntcomp.csv")
     args = ap.parse_args()
