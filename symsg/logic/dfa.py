@@ -14,6 +14,7 @@ rejecting sink is among the states when needed).
 
 from __future__ import annotations
 
+import heapq
 import logging
 import math
 import time
@@ -108,14 +109,34 @@ def junction_parts(formula: Formula, conjunction: bool) -> list[Formula]:
     return [formula]
 
 
+def fold(parts: list[LetterAutomaton], conjunction: bool) -> LetterAutomaton:
+    """The minimal DFA of the conjunction (disjunction) of minimal ``parts``: the two
+    smallest are replaced by their minimised product until one is left.
+
+    Merging the smallest first (as Huffman coding does) keeps most products small; a
+    fold that adds one part at a time to the growing result pays for the result once
+    per part.
+    """
+    heap = [(p.num_states, i, p) for i, p in enumerate(parts)]
+    heapq.heapify(heap)
+    made = len(heap)
+    while len(heap) > 1:
+        _, _, a = heapq.heappop(heap)
+        _, _, b = heapq.heappop(heap)
+        c = minimise(product(a, b, conjunction=conjunction))
+        heapq.heappush(heap, (c.num_states, made, c))
+        made += 1
+    return heap[0][2]
+
+
 def minimal_automaton(formula: Formula, atoms: tuple[str, ...], bdd=None, var_of=None,
                       diagrams: Diagrams | None = None, prefix: str = "t") -> LetterAutomaton:
     """The minimal DFA of an NNF-simplified formula over ``atoms`` (sorted; level i = atoms[i]).
 
     A top-level conjunction (disjunction), with ``G``/``X``/``WX`` (``F``/``X``/``WX``)
     distributed over it (:func:`junction_parts`), is the minimised product of its
-    parts' minimal DFAs, folded one part at a time, smallest first
-    (:mod:`symsg.logic.minimise`); anything else is progressed as a whole.
+    parts' minimal DFAs (:func:`fold`, :mod:`symsg.logic.minimise`); anything else is
+    progressed as a whole.
     """
     if bdd is None:
         bdd, var_of = atom_manager(atoms)
@@ -125,11 +146,7 @@ def minimal_automaton(formula: Formula, atoms: tuple[str, ...], bdd=None, var_of
         if len(args) > 1:
             parts = [minimal_automaton(g, atoms, bdd, var_of, diagrams, f"{prefix}{i}_")
                      for i, g in enumerate(args)]
-            parts.sort(key=lambda p: p.num_states)
-            aut = parts[0]
-            for p in parts[1:]:
-                aut = minimise(product(aut, p, conjunction=conjunction))
-            return aut
+            return fold(parts, conjunction)
     prog = Progression(bdd, var_of, formula, prefix)
     return minimise(progression_automaton(prog, atoms, diagrams))
 

@@ -14,9 +14,9 @@ machines", 1956).
 
 ``product`` is the synchronous product of two DFAs over one table
 (acceptance: both, or either). A conjunction's minimal DFA is built as the
-minimised product of its conjuncts' minimal DFAs, one conjunct at a time, so
-an intermediate automaton is never larger than the product of two minimal
-ones (``G F a1 & ... & G F an`` stays at three states; progression of the
+minimised product of its conjuncts' minimal DFAs, two at a time
+(:func:`symsg.logic.dfa.fold`), so an intermediate automaton is never larger
+than the product of two minimal ones (``G F a1 & ... & G F an`` stays at three states; progression of the
 whole formula would visit 2^n).
 """
 
