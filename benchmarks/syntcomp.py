@@ -28,7 +28,8 @@ file name, group, parameters, states, per-phase times and status, never the form
 Usage:
 
     python benchmarks/syntcomp.py TLSF_FIN_DIR [--timeout 10] [--groups gfand,nim]
-           [--per-folder 3] [--traces 200] [--task] [--no-ltlf2dfa] [--out FILE]
+           [--per-folder 3] [--traces 200] [--task] [--no-ltlf2dfa] [--skip-larger]
+           [--match TEXT] [--out FILE]
 """
 
 from __future__ import annotations
@@ -207,12 +208,14 @@ def mona_states(dot: str) -> int:
 
 def states_agree(ours: int, dot: str) -> str:
     """``same``; ``empty-trace`` when MONA's initial state accepts (LTLf2DFA admits the
-    empty trace, symsg's traces are non-empty) and symsg has one state more; else ``differ``."""
+    empty trace, symsg's traces are non-empty) and the counts differ by one (symsg's
+    initial state is a copy that rejects, or MONA's initial state accepts only the empty
+    trace); else ``differ``."""
     theirs = mona_states(dot)
     if ours == theirs:
         return "same"
     initial, accepting, _ = mona_automaton(dot)
-    return "empty-trace" if initial in accepting and ours == theirs + 1 else "differ"
+    return "empty-trace" if initial in accepting and abs(ours - theirs) == 1 else "differ"
 
 
 def accepts(aut, trace) -> bool:
@@ -245,7 +248,26 @@ def compare(ours: dict, dot: str, atoms: list[str], count: int, seed: int) -> tu
 
 # ---------------------------------------------------------------- main
 
-def run_one(group: str, path: pathlib.Path, args, use_mona: bool) -> dict:
+#: the groups whose specs grow with their name in a folder (gfand_pb_01 ... _20)
+SCALING = {"gfand", "uright", "counter", "counters", "nim", "chomp"}
+
+
+def run_one(group: str, path: pathlib.Path, args, use_mona: bool,
+            gave_up: set | None = None) -> dict:
+    """One spec's row. ``gave_up`` holds (folder, tool) pairs that timed out on a smaller
+    spec of a scaling family; with ``--skip-larger`` that tool is not run again there
+    (status ``skipped``)."""
+    gave_up = set() if gave_up is None else gave_up
+    scaling = args.skip_larger and group in SCALING
+
+    def run(tool: str, target) -> dict:
+        if scaling and (path.parent, tool) in gave_up:
+            return {"status": "skipped"}
+        result = _child(text, args.timeout, target)
+        if scaling and result["status"] == "timeout":
+            gave_up.add((path.parent, tool))
+        return result
+
     t0 = time.perf_counter()
     spec = tlsf.read_tlsf(path.read_text(encoding="utf-8"))
     text = spec.text()
@@ -253,14 +275,14 @@ def run_one(group: str, path: pathlib.Path, args, use_mona: bool) -> dict:
            "params": params_of(group, path), "atoms": len(spec.inputs) + len(spec.outputs),
            "formula_chars": len(text), "expand_s": round(time.perf_counter() - t0, 4),
            "load_avg": harness.load_average()}
-    ours = _child(text, args.timeout, _measure_symsg)
+    ours = run("symsg", _measure_symsg)
     row.update({k: v for k, v in ours.items() if k != "json"})
     if args.task and ours["status"] != "ok":
-        t = _child(text, args.timeout, _measure_task)
+        t = run("task", _measure_task)
         row.update({"task_status": t["status"], "task_s": t.get("task_s"),
                     "task_parts": t.get("task_parts"), "task_composed": t.get("task_composed")})
     if use_mona:
-        theirs = _child(text, args.timeout, _measure_mona)
+        theirs = run("ltlf2dfa", _measure_mona)
         row["ltlf2dfa_status"] = theirs["status"]
         row["ltlf2dfa_s"] = theirs.get("ltlf2dfa_s")
         if theirs["status"] == "ok":
@@ -282,6 +304,28 @@ def run_one(group: str, path: pathlib.Path, args, use_mona: bool) -> dict:
     return row
 
 
+def summary(rows: list[dict]) -> list[str]:
+    """Per group: specs, how many finish, the slowest, and the comparison with LTLf2DFA."""
+    lines = []
+    for g in dict.fromkeys(r["group"] for r in rows):
+        rs = [r for r in rows if r["group"] == g]
+        ok = [r for r in rs if r.get("status") == "ok"]
+        task = [r for r in rs if r.get("task_status") == "ok"]
+        both = [r for r in ok if r.get("ltlf2dfa_status") == "ok"]
+        theirs = [r for r in rs if r.get("ltlf2dfa_status") == "ok"]
+        slow = max(ok, key=lambda r: float(r["dfa_s"]), default=None)
+        lines.append(
+            f"{g}: {len(ok)}/{len(rs)} DFAs within the timeout"
+            + (f" (+{len(task)} task constructions)" if task else "")
+            + (f", slowest {pathlib.Path(slow['file']).name} {slow['dfa_s']} s" if slow else "")
+            + f"; LTLf2DFA {len(theirs)}/{len(rs)}, symsg faster on "
+            f"{sum(r.get('faster') == 'symsg' for r in rs)}, slower on "
+            f"{sum(r.get('faster') == 'ltlf2dfa' for r in rs)}; states differ on "
+            f"{sum(r.get('states_agree') == 'differ' for r in both)}, traces on "
+            f"{sum(int(r.get('traces_disagree') or 0) > 0 for r in both)} of {len(both)}")
+    return lines
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("root", type=pathlib.Path, help="the tlsf-fin folder")
@@ -293,15 +337,17 @@ def main() -> None:
     ap.add_argument("--task", action="store_true",
                     help="time task_automata where the whole DFA does not finish")
     ap.add_argument("--no-ltlf2dfa", action="store_true")
+    ap.add_argument("--skip-larger", action="store_true",
+                    help="in a scaling family, skip a tool on the specs after its first timeout")
     ap.add_argument("--out", type=pathlib.Path, default=RESULTS / "syntcomp.csv")
     args = ap.parse_args()
     use_mona = not args.no_ltlf2dfa and mona_available()
-    rows = []
+    rows, gave_up = [], set()
     for group, path in specs(args.root, args.groups.split(","), args.per_folder):
         if args.match not in str(path):
             continue
         try:
-            row = run_one(group, path, args, use_mona)
+            row = run_one(group, path, args, use_mona, gave_up)
         except tlsf.TlsfError as e:
             row = {"file": str(path.relative_to(args.root)), "group": group,
                    "status": f"tlsf: {e}"[:120]}
@@ -313,6 +359,7 @@ def main() -> None:
               f"({row.get('ltlf2dfa_status')}) agree={row.get('states_agree')} "
               f"traces_bad={row.get('traces_disagree')}", flush=True)
         harness.write_csv(args.out, COLUMNS, rows)
+    print("\n".join(summary(rows)))
 
 
 if __name__ == "__main__":
