@@ -7,7 +7,9 @@ same. That renamed function is a letter diagram, hash-consed, so the
 signature of a state is one node id and costs one look-up per diagram node;
 no letter is ever enumerated. A round renames only the diagrams of states
 with a target that changed block in the round before (the others' signatures
-stand), so the rounds after the first cost what the splits touch. On a complete DFA whose states
+stand), so the rounds after the first cost what the splits touch; a state with
+many targets is renamed in every round instead, as collecting its targets
+would cost more. On a complete DFA whose states
 are all reachable, the stable partition is the Myhill-Nerode equivalence, so
 the quotient is the minimal DFA (Moore, "Gedanken-experiments on sequential
 machines", 1956).
@@ -37,10 +39,15 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     # a block keeps its number while it splits (its first part does), so that only the
     # predecessors of states that changed block need a new signature in the next round
     preds: list[list[int]] = [[] for _ in range(n)]
-    below: dict[int, frozenset[int]] = {}
+    below: dict[int, frozenset[int] | None] = {}
+    always = []                            # states with too many targets to track
     for s in range(n):
-        for t in _leaves(d, aut.delta[s], below):
-            preds[t].append(s)
+        targets = _leaves(d, aut.delta[s], below)
+        if targets is None:
+            always.append(s)
+        else:
+            for t in targets:
+                preds[t].append(s)
     signature = [0] * n
     dirty = range(n)
     rounds = 0
@@ -69,7 +76,7 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
                 moved.append(s)
         for s in moved:
             block[s] = number[(block[s], signature[s])]
-        dirty = sorted({p for t in moved for p in preds[t]})
+        dirty = sorted({p for t in moved for p in preds[t]}.union(always)) if moved else []
     # quotient, renumbered in the order the targets are first met from the initial block
     rep: dict[int, int] = {}
     for s in range(n):
@@ -96,14 +103,25 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     return LetterAutomaton(d, aut.atoms, delta, accepting)
 
 
-def _leaves(d, root: int, memo: dict[int, frozenset[int]]) -> frozenset[int]:
-    """The states diagram ``root`` leads to (``memo``: the same for every node seen)."""
+#: a state whose diagram leads to more targets than this is renamed in every round
+#: (collecting large target sets costs more than the rounds it would save)
+_MAX_TRACKED = 32
+
+
+def _leaves(d, root: int, memo: dict) -> frozenset[int] | None:
+    """The states diagram ``root`` leads to, or None if more than ``_MAX_TRACKED``
+    (``memo``: the same for every node seen)."""
     if root < 0:
         return frozenset((-1 - root,))
-    r = memo.get(root)
-    if r is None:
-        _, lo, hi = d.nodes[root]
-        r = memo[root] = _leaves(d, lo, memo) | _leaves(d, hi, memo)
+    if root in memo:
+        return memo[root]
+    _, lo, hi = d.nodes[root]
+    a = _leaves(d, lo, memo)
+    b = _leaves(d, hi, memo) if a is not None else None
+    r = None if b is None else a | b
+    if r is not None and len(r) > _MAX_TRACKED:
+        r = None
+    memo[root] = r
     return r
 
 
