@@ -145,14 +145,3 @@ def test_split_formulas_give_the_minimal_dfa_of_their_models(f, ts):
         assert dfa.accepts(t) == holds(f, t), (to_text(f), t)
     check_complete_and_minimal(f)
 
-
-@given(formulas(4, ("a", "b", "c")))
-def test_minimise_renaming_every_state_each_round_stays_minimal(f):
-    """The path for states with too many targets to track (here: all of them)."""
-    from symsg.logic import minimise
-    saved = minimise._MAX_TRACKED
-    minimise._MAX_TRACKED = 1
-    try:
-        check_complete_and_minimal(f)
-    finally:
-        minimise._MAX_TRACKED = saved

@@ -7,9 +7,10 @@ same. That renamed function is a letter diagram, hash-consed, so the
 signature of a state is one node id and costs one look-up per diagram node;
 no letter is ever enumerated. A round renames only the diagrams of states
 with a target that changed block in the round before (the others' signatures
-stand), so the rounds after the first cost what the splits touch; a state with
-many targets is renamed in every round instead, as collecting its targets
-would cost more. On a complete DFA whose states
+stand), so the rounds after the first cost what the splits touch. The
+predecessors come from one walk of each state's diagram (a walk per state
+costs about one renaming; target sets merged over shared nodes cost more
+when states have many targets). On a complete DFA whose states
 are all reachable, the stable partition is the Myhill-Nerode equivalence, so
 the quotient is the minimal DFA (Moore, "Gedanken-experiments on sequential
 machines", 1956).
@@ -39,15 +40,9 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     # a block keeps its number while it splits (its first part does), so that only the
     # predecessors of states that changed block need a new signature in the next round
     preds: list[list[int]] = [[] for _ in range(n)]
-    below: dict[int, frozenset[int] | None] = {}
-    always = []                            # states with too many targets to track
     for s in range(n):
-        targets = _leaves(d, aut.delta[s], below)
-        if targets is None:
-            always.append(s)
-        else:
-            for t in targets:
-                preds[t].append(s)
+        for t in d.targets(aut.delta[s]):
+            preds[t].append(s)
     signature = [0] * n
     dirty = range(n)
     rounds = 0
@@ -76,7 +71,7 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
                 moved.append(s)
         for s in moved:
             block[s] = number[(block[s], signature[s])]
-        dirty = sorted({p for t in moved for p in preds[t]}.union(always)) if moved else []
+        dirty = sorted({p for t in moved for p in preds[t]})
     # quotient, renumbered in the order the targets are first met from the initial block
     rep: dict[int, int] = {}
     for s in range(n):
@@ -101,28 +96,6 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     accepting = [aut.accepting[rep[b]] for b in order]
     log.info("minimise: %d -> %d states in %d rounds", n, len(order), rounds)
     return LetterAutomaton(d, aut.atoms, delta, accepting)
-
-
-#: a state whose diagram leads to more targets than this is renamed in every round
-#: (collecting large target sets costs more than the rounds it would save)
-_MAX_TRACKED = 32
-
-
-def _leaves(d, root: int, memo: dict) -> frozenset[int] | None:
-    """The states diagram ``root`` leads to, or None if more than ``_MAX_TRACKED``
-    (``memo``: the same for every node seen)."""
-    if root < 0:
-        return frozenset((-1 - root,))
-    if root in memo:
-        return memo[root]
-    _, lo, hi = d.nodes[root]
-    a = _leaves(d, lo, memo)
-    b = _leaves(d, hi, memo) if a is not None else None
-    r = None if b is None else a | b
-    if r is not None and len(r) > _MAX_TRACKED:
-        r = None
-    memo[root] = r
-    return r
 
 
 def product(a: LetterAutomaton, b: LetterAutomaton, conjunction: bool = True
