@@ -4,17 +4,22 @@
 rejecting} and split blocks until stable; two states stay together while
 their transition functions, with every target renamed to its block, are the
 same. That renamed function is a letter diagram, hash-consed, so the
-signature of a state is one node id and a round costs one look-up per
-diagram node; no letter is ever enumerated. On a complete DFA whose states
+signature of a state is one node id and costs one look-up per diagram node;
+no letter is ever enumerated. A round renames only the diagrams of states
+with a target that changed block in the round before (the others' signatures
+stand), so the rounds after the first cost what the splits touch. The
+predecessors come from one walk of each state's diagram (a walk per state
+costs about one renaming; target sets merged over shared nodes cost more
+when states have many targets). On a complete DFA whose states
 are all reachable, the stable partition is the Myhill-Nerode equivalence, so
 the quotient is the minimal DFA (Moore, "Gedanken-experiments on sequential
 machines", 1956).
 
 ``product`` is the synchronous product of two DFAs over one table
 (acceptance: both, or either). A conjunction's minimal DFA is built as the
-minimised product of its conjuncts' minimal DFAs, one conjunct at a time, so
-an intermediate automaton is never larger than the product of two minimal
-ones (``G F a1 & ... & G F an`` stays at three states; progression of the
+minimised product of its conjuncts' minimal DFAs, two at a time
+(:func:`symsg.logic.dfa.fold`), so an intermediate automaton is never larger
+than the product of two minimal ones (``G F a1 & ... & G F an`` stays at three states; progression of the
 whole formula would visit 2^n).
 """
 
@@ -32,18 +37,41 @@ def minimise(aut: LetterAutomaton) -> LetterAutomaton:
     d = aut.diagrams
     n = aut.num_states
     block = [1 if acc else 0 for acc in aut.accepting]
-    count = len(set(block))
+    # a block keeps its number while it splits (its first part does), so that only the
+    # predecessors of states that changed block need a new signature in the next round
+    preds: list[list[int]] = [[] for _ in range(n)]
+    for s in range(n):
+        for t in d.targets(aut.delta[s]):
+            preds[t].append(s)
+    signature = [0] * n
+    dirty = range(n)
     rounds = 0
-    while True:
+    while dirty:
         rounds += 1
         memo: dict[int, int] = {}
         rename = block.__getitem__
-        numbering: dict[tuple[int, int], int] = {}
-        block = [numbering.setdefault((block[s], d.relabel(aut.delta[s], rename, memo)),
-                                      len(numbering)) for s in range(n)]
-        if len(numbering) == count:
-            break
-        count = len(numbering)
+        for s in dirty:
+            signature[s] = d.relabel(aut.delta[s], rename, memo)
+        number: dict[tuple[int, int], int] = {}
+        kept: set[int] = set()
+        moved = []
+        fresh = max(block) + 1
+        for s in range(n):
+            key = (block[s], signature[s])
+            b = number.get(key)
+            if b is None:
+                if block[s] in kept:
+                    b = fresh
+                    fresh += 1
+                else:
+                    b = block[s]
+                    kept.add(b)
+                number[key] = b
+            if b != block[s]:
+                moved.append(s)
+        for s in moved:
+            block[s] = number[(block[s], signature[s])]
+        dirty = sorted({p for t in moved for p in preds[t]})
     # quotient, renumbered in the order the targets are first met from the initial block
     rep: dict[int, int] = {}
     for s in range(n):
