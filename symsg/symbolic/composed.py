@@ -118,17 +118,15 @@ class ComposedStep:
         return tuple(i for i, p in enumerate(self.parts)
                      if p.bits and (not p.idempotent or p.reads & written))
 
-    def forward(self, x, changed=None):
+    def forward(self, x, parts: tuple[int, ...] | None = None):
         """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``.
 
-        ``changed``: when ``x`` is the image of states that had read their own
-        label under an effect writing only these variables, the idempotent
-        parts that read none of them stay put and are skipped.
+        ``parts`` (:meth:`parts_for`): when ``x`` is one group's image of states that had
+        read their own label, only these parts can move; the others are skipped.
         """
-        for p in self.parts:
-            if changed is not None and p.idempotent and not (p.reads & changed):
-                continue
-            x = p.forward(x)
+        for i, p in enumerate(self.parts):
+            if parts is None or i in parts:
+                x = p.forward(x)
         return x
 
     def initial(self, state) -> int:

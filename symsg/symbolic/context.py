@@ -92,6 +92,5 @@ class BackView:
         key = self.ctx.back_parts[g.index]
         u = self._cache.get(key)
         if u is None:
-            step = self.ctx.step
-            u = self._cache[key] = step.back(self.x) if key is None else step.back(self.x, key)
+            u = self._cache[key] = self.ctx.step.back(self.x, key)
         return u

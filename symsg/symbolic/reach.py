@@ -62,11 +62,6 @@ def reachable(ctx: Context):
     enc = ctx.enc
     reach = ctx.initial
     connectors, steps = _schedule(ctx)
-    # a composed automaton steps only the parts whose variables a group writes
-    composed = bool(ctx.game.automaton.parts)
-    written = {g.index: frozenset(v for _, eff in g.outcomes for v in eff.vars)
-               for g in connectors + steps if not g.deadlock} if composed else {}
-
     # a group applied to the set as it already was adds nothing: ``seen`` keeps the
     # version of the set each group was last applied to
     version, seen = 0, {}
@@ -79,9 +74,8 @@ def reachable(ctx: Context):
         x = reach & g.guard
         if x == enc.zero:
             return reach
-        img = g.image(x)
-        new = reach | (ctx.step.forward(img, written.get(g.index)) if composed
-                       else ctx.step.forward(img))
+        # a composed automaton steps only the parts the group can move
+        new = reach | ctx.step.forward(g.image(x), ctx.back_parts[g.index])
         if new != reach:
             version += 1
         return new

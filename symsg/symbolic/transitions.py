@@ -536,8 +536,10 @@ class ProductStep:
         for src, dst, guard in aut.transitions:
             self.by_src.setdefault(src, []).append((dst, enc.expr(guard)))
 
-    def back(self, v):
-        """``U(s, q) = v(s, delta(q, s))``: the value of entering ``s`` with automaton state q."""
+    def back(self, v, parts=None):
+        """``U(s, q) = v(s, delta(q, s))``: the value of entering ``s`` with automaton state q.
+        (``parts`` is :class:`~symsg.symbolic.composed.ComposedStep`'s; one automaton is
+        always stepped whole.)"""
         enc = self.enc
         if not enc.qbits:
             f = enc.zero
@@ -553,8 +555,9 @@ class ProductStep:
             out = out + enc.q_eq(src) * part
         return out
 
-    def forward(self, x):
-        """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``."""
+    def forward(self, x, parts=None):
+        """The product states ``(s, delta(q, s))`` for ``(s, q)`` in the 0/1 set ``x``
+        (``parts`` as in :meth:`back`)."""
         enc = self.enc
         if not enc.qbits:
             return x
