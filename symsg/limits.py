@@ -21,6 +21,15 @@ accounts for (numpy temporaries, Python objects).
 - :class:`Interrupts` does the same for Ctrl-C: KeyboardInterrupt, but not
   from inside a destructor (it is raised again a few milliseconds later).
 
+Neither handler raises inside an import or inside code that ``exec`` runs
+from a string (dataclasses build their methods so, at import time); both
+retry a few milliseconds later instead. An exception raised inside an
+import leaves a half-initialised module behind, and C extensions turn it
+into an ImportError ("internal error"). A KeyboardInterrupt that leaves a
+string ``exec`` also sets CPython's "unhandled KeyboardInterrupt" flag,
+even when symsg catches it, and ``python -m symsg`` then ends by SIGINT
+instead of with exit code 130.
+
 All restore the previous state on exit, so an in-process caller (tests) is
 left as it was. Nested use of :class:`Deadline` is a no-op.
 """
@@ -38,10 +47,13 @@ GRACE = (1.05, 1.0)
 _RETRY_S = 0.005
 
 
-def _in_finaliser(frame) -> bool:
+def _must_defer(frame) -> bool:
+    """Whether ``frame`` runs in a destructor, an import or string ``exec`` (module docstring)."""
     while frame is not None:
         code = frame.f_code
-        if code.co_name == "__del__" or code.co_filename.endswith("weakref.py"):
+        name = code.co_filename
+        if (code.co_name == "__del__" or name.endswith("weakref.py") or name == "<string>"
+                or name.startswith("<frozen importlib")):
             return True
         frame = frame.f_back
     return False
@@ -62,7 +74,7 @@ class Deadline:
             limit = self.seconds
 
             def fire(signum, frame):
-                if _in_finaliser(frame):
+                if _must_defer(frame):
                     signal.setitimer(signal.ITIMER_REAL, _RETRY_S)
                     return
                 raise TimeLimit(f"time limit of {limit:g} s reached")
@@ -94,7 +106,7 @@ class Interrupts:
 
     @staticmethod
     def _fire(signum, frame):
-        if _in_finaliser(frame):
+        if _must_defer(frame):
             threading.Timer(_RETRY_S, signal.raise_signal, (signal.SIGINT,)).start()
             return
         raise KeyboardInterrupt

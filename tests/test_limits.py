@@ -12,7 +12,7 @@ import pytest
 
 from symsg import cli
 from symsg.errors import TimeLimit
-from symsg.limits import Deadline
+from symsg.limits import Deadline, Interrupts
 
 ROOT = Path(__file__).resolve().parent.parent
 ARCH = ROOT / "examples" / "arch" / "problem.pddl"
@@ -92,6 +92,30 @@ def test_the_deadline_never_fires_inside_a_destructor():
     finally:
         sys.unraisablehook = old_hook
     assert unraisable == []
+
+
+@pytest.mark.parametrize("where", ["import", "exec"])
+def test_ctrl_c_waits_for_an_import_or_a_string_exec_to_finish(tmp_path, monkeypatch, where):
+    """Ctrl-C inside an import (a half-initialised module, an ImportError from a C
+    extension) or inside string ``exec`` (CPython then ends ``python -m`` by SIGINT
+    even though symsg caught the KeyboardInterrupt) arrives after it, as
+    KeyboardInterrupt."""
+    body = ("import signal, time\nsignal.raise_signal(signal.SIGINT)\n"
+            "end = time.monotonic() + 0.05\nwhile time.monotonic() < end:\n    pass\n"
+            "finished = True\n")
+    ns: dict = {}
+    with pytest.raises(KeyboardInterrupt):
+        with Interrupts():
+            if where == "import":
+                (tmp_path / "interrupted_module.py").write_text(body)
+                monkeypatch.syspath_prepend(str(tmp_path))
+                import interrupted_module
+                ns = vars(interrupted_module)
+            else:
+                exec(body, ns)
+            time.sleep(1.0)                      # the deferred interrupt lands here
+    assert ns.get("finished") is True
+    sys.modules.pop("interrupted_module", None)
 
 
 def test_the_time_limit_covers_parsing(monkeypatch, capsys):
