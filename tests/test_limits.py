@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import signal
 import subprocess
 import sys
 import time
@@ -104,18 +105,28 @@ def test_ctrl_c_waits_for_an_import_or_a_string_exec_to_finish(tmp_path, monkeyp
             "end = time.monotonic() + 0.05\nwhile time.monotonic() < end:\n    pass\n"
             "finished = True\n")
     ns: dict = {}
+    # Python's own handler, as in a terminal (a background job inherits SIGINT ignored)
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        ctrl_c_in(tmp_path, monkeypatch, where, body, ns)
+    finally:
+        signal.signal(signal.SIGINT, old)
+    assert ns.get("finished") is True
+    sys.modules.pop("interrupted_module", None)
+
+
+def ctrl_c_in(tmp_path, monkeypatch, where, body, ns):
+    """Run ``body`` by import or exec under :class:`Interrupts`; its globals into ``ns``."""
     with pytest.raises(KeyboardInterrupt):
         with Interrupts():
             if where == "import":
                 (tmp_path / "interrupted_module.py").write_text(body)
                 monkeypatch.syspath_prepend(str(tmp_path))
                 import interrupted_module
-                ns = vars(interrupted_module)
+                ns.update(vars(interrupted_module))
             else:
                 exec(body, ns)
             time.sleep(1.0)                      # the deferred interrupt lands here
-    assert ns.get("finished") is True
-    sys.modules.pop("interrupted_module", None)
 
 
 def test_the_time_limit_covers_parsing(monkeypatch, capsys):
