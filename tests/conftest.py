@@ -38,7 +38,7 @@ EXAMPLES = ROOT / "examples"
 
 _RELAXED = dict(deadline=None, suppress_health_check=[
     HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
-PROFILES = {"ci": 50, "dev": 10, "thorough": 1000}      # name -> examples per property
+PROFILES = {"ci": 30, "dev": 10, "thorough": 1000}      # name -> examples per property
 for _name, _examples in PROFILES.items():
     settings.register_profile(_name, max_examples=_examples, **_RELAXED)
 

@@ -136,7 +136,7 @@ def check_strategy_attains(game: ir.Game, res, objective: str, expected: float) 
 
 def _cases():
     for (name, spec), obj in itertools.product(EXAMPLES, OBJECTIVES):
-        slow = name == "tictactoe" and (obj != "pmax" or spec != "spec.ltlf")
+        slow = name == "tictactoe"       # 18 s for pmax alone: in the slow tier
         yield pytest.param(name, spec, obj, id=f"{name}-{spec}-{obj}",
                            marks=[pytest.mark.slow] if slow else [])
 

@@ -101,7 +101,7 @@ def test_absorbing_noops_changes_nothing_on_random_games(case):
 
 
 @pytest.mark.parametrize("scenario", ["1to1", pytest.param("prob", marks=pytest.mark.slow),
-                                      "lost"])
+                                      pytest.param("lost", marks=pytest.mark.slow)])
 def test_merging_changes_nothing_on_pickplace(scenario):
     game = pickplace_game(3, 6, scenario)
     sound = scenario == "lost"

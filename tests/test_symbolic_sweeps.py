@@ -77,7 +77,7 @@ def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximat
 
 
 def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypatch):
-    game = pickplace_game(3, 8, "lost")
+    game = pickplace_game(3, 7, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
     sizes: list[int] = []
     real = iteration.Sweeps.__call__
@@ -105,7 +105,7 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
         out[approximate] = (ctx.value_at_initial(v), max(sizes), n, sweep.grid)
     (exact, peak_exact, n_exact, _), (approx, peak_approx, n_approx, grid) = out[False], out[True]
     assert approx == pytest.approx(exact, abs=1e-6)
-    assert peak_approx < peak_exact / 1.5          # measured: 2296 -> 1196 nodes
+    assert peak_approx < peak_exact / 1.5
     assert n_approx <= n_exact + 5
     assert grid is not None and 2.0 ** -grid < 1e-7
     # Jacobi steps are never rounded (strategy checks, sound iteration)

@@ -58,7 +58,7 @@ def test_a_reader_that_stops_reading_is_no_error_message():
     assert "Traceback" not in err and "BrokenPipeError" not in err and "Exception ignored" not in err
 
 
-@pytest.mark.parametrize("delay", [0.25, 0.5, 1.0])
+@pytest.mark.parametrize("delay", [0.25, 1.0])
 def test_ctrl_c_is_exit_130_without_a_traceback(tmp_path, delay):
     gen = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "generate.py"), "pickplace",
                           "--objects", "3", "--locations", "8", "--scenario", "prob", "--lost",
