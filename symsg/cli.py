@@ -469,11 +469,13 @@ def cmd_dfa(args) -> int:
             return 0
         whole = (f"{st['states']} states, {st['transitions']} transitions"
                  if st["states"] is not None else "not built (too large)")
-        print(f"{args.spec}: {len(st['conjuncts'])} conjunct(s) over {len(st['atoms'])} atoms; "
+        when = ("all accept" if st["acceptance"] is None else st["acceptance"])
+        print(f"{args.spec}: {len(st['conjuncts'])} part(s) over {len(st['atoms'])} atoms, "
+              f"accepted when {when}; "
               f"the game uses {'their composition' if st['task'] == 'composed' else 'one minimal DFA'} "
-              f"(product of the conjuncts' DFAs <= {st['product_bound']} states)")
+              f"(product of the parts' DFAs <= {st['product_bound']} states)")
         for i, c in enumerate(st["conjuncts"], 1):
-            print(f"  conjunct {i}: {c['states']} states, {c['transitions']} transitions, "
+            print(f"  part {i}: {c['states']} states, {c['transitions']} transitions, "
                   f"{c['accepting']} accepting: {c['formula']}")
         print(f"  minimal DFA of the whole task: {whole}")
         return 0

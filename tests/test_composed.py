@@ -18,7 +18,7 @@ from games import close, naive_product, values, wide_games
 from ltlf_oracle import formulas, holds, traces
 from symsg.explicit import solve as explicit_solve
 from symsg.logic.dfa import ltlf_to_dfa, task_automata
-from symsg.logic.ltlf_ast import LAnd
+from symsg.logic.ltlf_ast import LAnd, LImplies, LNot, LOr
 from symsg.logic.printer import to_text
 from symsg.model import ir
 from symsg.symbolic import ORDERS, model_stats, solve
@@ -34,15 +34,39 @@ def _letters(atoms):
 SHORT = [list(t) for n in (1, 2, 3) for t in itertools.product(_letters(ATOMS), repeat=n)]
 
 
-@given(st.lists(formulas(3, ATOMS), min_size=2, max_size=3),
-       st.lists(traces(ATOMS, 7), min_size=1, max_size=10))
-def test_composition_accepts_what_the_minimal_dfa_accepts(conjuncts, ts):
-    f = LAnd(tuple(conjuncts))
+@st.composite
+def combinations(draw):
+    """A Boolean combination of random formulas: a conjunction, a disjunction, an
+    implication of conjunctions (a TLSF spec's shape) or a negated conjunction."""
+    fs = draw(st.lists(formulas(3, ATOMS), min_size=2, max_size=4))
+    shape = draw(st.sampled_from(["and", "or", "implies", "not-and", "nested"]))
+    if shape == "and":
+        return LAnd(tuple(fs))
+    if shape == "or":
+        return LOr(tuple(fs))
+    if shape == "implies":
+        k = draw(st.integers(1, len(fs) - 1))
+        return LImplies(LAnd(tuple(fs[:k])), LAnd(tuple(fs[k:])))
+    if shape == "not-and":
+        return LNot(LAnd(tuple(fs)))
+    return LAnd((fs[0], LOr((fs[1], LAnd(tuple(fs[2:]) or (fs[0],))))))
+
+
+@given(combinations(), st.lists(traces(ATOMS, 7), min_size=1, max_size=10))
+def test_composition_accepts_what_the_minimal_dfa_accepts(f, ts):
     tasks = task_automata(f, compose_above=0)           # always compose
     whole = ltlf_to_dfa(f)
     for t in SHORT + ts:                                # every trace up to length 3
-        composed = all(d.accepts(t) for _, d in tasks.parts)
-        assert composed == whole.accepts(t) == holds(f, t), (to_text(f), t)
+        assert tasks.accepts(t) == whole.accepts(t) == holds(f, t), (to_text(f), t)
+
+
+def test_an_implication_composes_with_its_assumptions_negated():
+    from symsg.logic.dfa import tree_text
+    from symsg.logic.ltlf_parser import parse_ltlf
+    tasks = task_automata(parse_ltlf("(G a & G b) -> (G (c & d) & F e)"), compose_above=0)
+    texts = [to_text(c) for c, _ in tasks.parts]
+    assert len(texts) == 5 and tree_text(tasks.acceptance) == "p0 | p1 | (p2 & p3 & p4)"
+    assert all(d.num_states <= 3 for _, d in tasks.parts), texts
 
 
 def test_composition_is_chosen_by_size():
@@ -63,7 +87,8 @@ def ltlf_atom_goal(i):
 
 @st.composite
 def composed_games(draw):
-    """A random game whose task is its automaton composed with F (v == c) and a 3-state part."""
+    """A random game whose task is its automaton composed with F (v == c) and a 3-state part,
+    accepted when all parts accept or by another combination of theirs."""
     game = draw(wide_games())
     var = draw(st.integers(1, len(game.variables) - 1))
     lit = ir.Eq(var, draw(st.integers(0, game.variables[var].size - 1)))
@@ -74,7 +99,11 @@ def composed_games(draw):
         (2, 2, ir.TRUE)))
     parts = [game.automaton, ir.Automaton.eventually(lit), seq]
     parts = draw(st.permutations(parts))[:draw(st.integers(2, 3))]
-    composed = ir.Automaton.compose(parts)
+    n = len(parts)
+    trees = [None, ("or", tuple(range(n)))]
+    if n == 3:
+        trees += [("and", (0, ("or", (1, 2)))), ("or", (("and", (0, 1)), 2))]
+    composed = ir.Automaton.compose(parts, draw(st.sampled_from(trees)))
     product = ir.Automaton(composed.num_states, composed.initial, composed.accepting,
                            composed.transitions)
     return (ir.Game(game.variables, game.initial, game.turn_var, game.actions, composed),

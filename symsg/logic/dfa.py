@@ -23,8 +23,8 @@ from dataclasses import dataclass, field
 from symsg.errors import InputError
 from symsg.logic.diagrams import Diagrams, LetterAutomaton
 from symsg.logic.guards import GuardPrinter
-from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LEventually, LNext, LOr, LWeakNext,
-                                  atoms, eval_prop)
+from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEventually, LNext, LOr,
+                                  LWeakNext, atoms, eval_prop, walk)
 from symsg.logic.minimise import minimise, product
 from symsg.logic.progression import Progression, atom_manager, progression_automaton
 from symsg.logic.simplify import nnf, simplify
@@ -151,11 +151,25 @@ def minimal_automaton(formula: Formula, atoms: tuple[str, ...], bdd=None, var_of
     return minimise(progression_automaton(prog, atoms, diagrams))
 
 
+def atom_order(formula: Formula) -> tuple[str, ...]:
+    """The atoms of ``formula`` in the order they first appear in it: the levels of its step
+    diagrams. Atoms that one subformula relates sit next to each other, as a model
+    checker's heuristics place them: ``F ((a0 <-> b0) & ... & (an <-> bn))`` has
+    diagrams of ``3n`` nodes in the order ``a0 b0 a1 b1 ...``, against ``2^n`` with all
+    ``a`` before all ``b`` (the sorted order), and its guards print in milliseconds."""
+    seen: dict[str, None] = {}
+    for g in walk(formula):
+        if isinstance(g, LAtom):
+            seen.setdefault(g.name, None)
+    return tuple(seen)
+
+
 def to_dfa(aut: LetterAutomaton) -> "DFA":
-    """A letter automaton with its guards printed as small formulas (sorted per state)."""
+    """A letter automaton with its guards printed as small formulas (sorted per state); its
+    atoms listed sorted, whatever the diagrams' levels."""
     printer = GuardPrinter(aut)
     rows = [(s, r) for s in range(aut.num_states) for r in printer.rows(s)]
-    return DFA(atoms=aut.atoms, num_states=aut.num_states, initial=0,
+    return DFA(atoms=tuple(sorted(aut.atoms)), num_states=aut.num_states, initial=0,
                accepting=frozenset(i for i, acc in enumerate(aut.accepting) if acc),
                transitions=tuple((s, t, g) for s, (_, t, g) in rows),
                texts=tuple(text for _, (text, _, _) in rows))
@@ -165,7 +179,8 @@ def ltlf_to_dfa(formula: Formula) -> DFA:
     """The minimal complete DFA accepting exactly the finite traces that satisfy ``formula``."""
     t0 = time.perf_counter()
     f = simplify(nnf(simplify(formula)))
-    aut = minimal_automaton(f, tuple(sorted(atoms(formula))))
+    order = atom_order(f)
+    aut = minimal_automaton(f, order + tuple(sorted(atoms(formula) - set(order))))
     t1 = time.perf_counter()
     dfa = to_dfa(aut)
     t2 = time.perf_counter()
@@ -176,36 +191,97 @@ def ltlf_to_dfa(formula: Formula) -> DFA:
 
 @dataclass(frozen=True)
 class TaskAutomata:
-    """A task split into its top-level conjuncts, each with its minimal DFA.
+    """A task split into parts, each with its minimal DFA, and how their acceptance combines.
 
-    ``dfa`` is the whole task's minimal DFA when it is used (one conjunct, or
-    the parts' product bound is at most ``COMPOSE_ABOVE``); otherwise None,
-    and the task is the composition of ``parts``.
+    The parts are the leaves of the task's top-level Boolean structure in
+    negation normal form (:func:`acceptance_tree`): ``(A1 & A2) -> (G1 & F g)``
+    has the parts ``F !A1``, ``F !A2`` (the negated assumptions, ``G`` pushed
+    through the negation), ``G1`` and ``F g``, and is accepted when ``p0 | p1 |
+    (p2 & p3)``. ``acceptance`` is that tree (:data:`Acceptance`), or None when
+    the task is the conjunction of all its parts. ``dfa`` is the whole task's
+    minimal DFA when it is used (one part, or the parts' product bound is at most
+    ``COMPOSE_ABOVE``); otherwise None, and the task is the composition of ``parts``.
     """
 
     parts: tuple[tuple[Formula, DFA], ...]
     product_bound: int
     dfa: DFA | None
+    acceptance: "Acceptance | None" = None
 
     @property
     def composed(self) -> bool:
         return self.dfa is None
 
+    def accepts(self, trace) -> bool:
+        """Whether the composition accepts ``trace`` (the parts run side by side)."""
+        return accepts_tree(self.acceptance, [d.accepts(trace) for _, d in self.parts])
+
+
+#: a positive Boolean combination of the parts' acceptance: a part's index, or
+#: ("and" | "or", (subtree, ...))
+Acceptance = "int | tuple[str, tuple]"
+
+
+def accepts_tree(tree, accepted) -> bool:
+    """``tree`` (None: every part) evaluated on the parts' verdicts ``accepted`` (also a
+    composed :class:`symsg.model.ir.Automaton`'s ``acceptance``)."""
+    if tree is None:
+        return all(accepted)
+    if isinstance(tree, int):
+        return bool(accepted[tree])
+    op, args = tree
+    vals = (accepts_tree(a, accepted) for a in args)
+    return all(vals) if op == "and" else any(vals)
+
+
+def tree_text(tree, names=None) -> str:
+    """``tree`` as a formula over ``p0, p1, ...`` (or ``names``)."""
+    if isinstance(tree, int):
+        return names[tree] if names else f"p{tree}"
+    op, args = tree
+    inner = f" {'&' if op == 'and' else '|'} ".join(
+        (f"({t})" if not isinstance(a, int) else t)
+        for a, t in ((a, tree_text(a, names)) for a in args))
+    return inner
+
+
+def acceptance_tree(formula: Formula) -> tuple[object, list[Formula]]:
+    """The Boolean structure of an NNF formula over its temporal leaves: ``(tree, leaves)``.
+
+    Conjunctions and disjunctions are split, with ``G``/``X``/``WX`` distributed over a
+    conjunction and ``F``/``X``/``WX`` over a disjunction (:func:`junction_parts`), down
+    to formulas that are neither; those are the leaves. The synchronous product of the
+    leaves' DFAs, accepting where the tree holds, accepts exactly the formula's traces.
+    """
+    leaves: list[Formula] = []
+
+    def walk(f):
+        for conjunction in (True, False):
+            args = junction_parts(f, conjunction)
+            if len(args) > 1:
+                return ("and" if conjunction else "or", tuple(walk(a) for a in args))
+        leaves.append(f)
+        return len(leaves) - 1
+
+    return walk(formula), leaves
+
 
 def task_automata(formula: Formula, compose_above: int | None = None) -> TaskAutomata:
-    """The conjuncts of ``formula`` with their minimal DFAs, and the choice between
-    one explicit minimal DFA and their composition (by size: ``compose_above``,
-    default ``COMPOSE_ABOVE``)."""
+    """The parts of ``formula`` (:func:`acceptance_tree`) with their minimal DFAs, and the
+    choice between one explicit minimal DFA and their composition (by size:
+    ``compose_above``, default ``COMPOSE_ABOVE``)."""
     if compose_above is None:
         compose_above = COMPOSE_ABOVE
-    f = simplify(formula)
-    conjuncts = f.args if isinstance(f, LAnd) else (f,)
-    if len(conjuncts) == 1:
+    tree, leaves = acceptance_tree(simplify(nnf(simplify(formula))))
+    if len(leaves) == 1:
         dfa = ltlf_to_dfa(formula)
         return TaskAutomata(((formula, dfa),), dfa.num_states, dfa)
-    parts = tuple((c, ltlf_to_dfa(c)) for c in conjuncts)
+    parts = tuple((c, ltlf_to_dfa(c)) for c in leaves)
     bound = math.prod(d.num_states for _, d in parts)
     whole = ltlf_to_dfa(formula) if bound <= compose_above else None
-    log.info("task: %d conjuncts, product of their DFAs <= %d states: %s", len(parts), bound,
+    conjunction = tree[0] == "and" and all(isinstance(a, int) for a in tree[1])
+    acceptance = None if conjunction else tree
+    log.info("task: %d parts%s, product of their DFAs <= %d states: %s", len(parts),
+             "" if acceptance is None else f" accepted when {tree_text(tree)}", bound,
              "one minimal DFA" if whole is not None else "composed")
-    return TaskAutomata(parts, bound, whole)
+    return TaskAutomata(parts, bound, whole, acceptance)

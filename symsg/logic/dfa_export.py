@@ -45,13 +45,15 @@ _COUNT_WHOLE_UP_TO = 1 << 16
 def dfa_stats(formula) -> dict:
     """States and decomposition of a task, with no transition listed (``symsg dfa --stats``).
 
-    ``conjuncts``: each top-level conjunct's minimal DFA (states, transitions,
-    accepting states); ``product_bound``: the product of their states;
+    ``conjuncts``: each part's minimal DFA (states, transitions, accepting states;
+    the parts of :func:`symsg.logic.dfa.task_automata`, the conjuncts of a
+    conjunction); ``acceptance``: how the parts' acceptance combines, a formula
+    over ``p1, p2, ...`` (null: all of them); ``product_bound``: the product of their states;
     ``task``: what the game uses, ``"minimal"`` (one DFA) or ``"composed"``;
     ``states``/``transitions``: the whole task's minimal DFA, counted when
     the product bound is at most 65,536 (else null).
     """
-    from symsg.logic.dfa import minimal_automaton, task_automata
+    from symsg.logic.dfa import minimal_automaton, task_automata, tree_text
     from symsg.logic.ltlf_ast import atoms
     from symsg.logic.simplify import nnf, simplify
 
@@ -67,6 +69,8 @@ def dfa_stats(formula) -> dict:
         "conjuncts": [{"formula": to_text(c), "states": d.num_states,
                        "transitions": len(d.transitions), "accepting": len(d.accepting)}
                       for c, d in tasks.parts],
+        "acceptance": (None if tasks.acceptance is None else
+                       tree_text(tasks.acceptance, [f"p{i + 1}" for i in range(len(tasks.parts))])),
         "product_bound": tasks.product_bound,
         "task": "composed" if tasks.composed else "minimal",
         "states": whole[0] if whole else None,

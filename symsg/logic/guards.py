@@ -34,6 +34,14 @@ class GuardPrinter:
         self._bool = BoolDiagrams()
         self._isop: dict = {}
         self._counts: dict[int, int] = {}
+        #: literals print by atom name; the levels need not be sorted (``dfa.atom_order``)
+        self._name_order = None if list(aut.atoms) == sorted(aut.atoms) else \
+            {lv: a for lv, a in enumerate(aut.atoms)}
+
+    def _by_name(self, cube):
+        if self._name_order is None or len(cube) < 2:
+            return cube
+        return tuple(sorted(cube, key=lambda lit: self._name_order[lit[0]]))
 
     def _literal(self, level: int, value: bool) -> Formula:
         f = self._literals.get((level, value))
@@ -48,7 +56,7 @@ class GuardPrinter:
             return "true"
         texts = self._texts
         out = []
-        for lit in cube:
+        for lit in self._by_name(cube):
             t = texts.get(lit)
             if t is None:
                 t = texts[lit] = guard_text(self._literal(*lit))
@@ -56,11 +64,11 @@ class GuardPrinter:
         return " & ".join(out)
 
     def cube(self, cube) -> Formula:
-        """The conjunction of a cube's literals (levels increase, so atoms are sorted)."""
+        """The conjunction of a cube's literals, sorted by atom name as ``simplify`` sorts."""
         if len(cube) > 1:
             lits = self._literals
             return LAnd(tuple([lits[lit] if lit in lits else self._literal(*lit)
-                               for lit in cube]))
+                               for lit in self._by_name(cube)]))
         return self._literal(*cube[0]) if cube else LTrue()
 
     def _sum_of_products(self, f: int) -> tuple[str, Formula]:

@@ -207,7 +207,10 @@ class Automaton:
 
     A *composed* automaton (:meth:`compose`) is the synchronous product of
     its ``parts``, each reading the same game state; it accepts when every
-    part accepts (a task that is a conjunction, one part per conjunct). Its
+    part accepts (a task that is a conjunction, one part per conjunct), or where
+    its ``acceptance`` holds: a positive Boolean combination of the parts'
+    acceptance (a part's index, or ``("and" | "or", (subtree, ...))``; a task
+    ``A -> B`` has the parts of ``!A`` and of ``B``). Its
     state's binary code is the concatenation of the parts' codes (part 0 most
     significant, part i in :meth:`part_bits` bits), so an engine may give each
     part its own block of bits and never build the product. Codes a part
@@ -217,23 +220,24 @@ class Automaton:
     should read the parts instead).
     """
 
-    __slots__ = ("num_states", "initial", "_accepting", "_transitions", "parts")
+    __slots__ = ("num_states", "initial", "_accepting", "_transitions", "parts", "acceptance")
 
     def __init__(self, num_states: int, initial: int, accepting: frozenset[int] = frozenset(),
                  transitions: tuple[tuple[int, int, Expr], ...] = (),
-                 parts: tuple["Automaton", ...] = ()):
+                 parts: tuple["Automaton", ...] = (), acceptance=None):
         object.__setattr__(self, "num_states", num_states)
         object.__setattr__(self, "initial", initial)
         object.__setattr__(self, "_accepting", None if parts else frozenset(accepting))
         object.__setattr__(self, "_transitions", None if parts else tuple(transitions))
         object.__setattr__(self, "parts", tuple(parts))
+        object.__setattr__(self, "acceptance", acceptance if parts else None)
 
     def __setattr__(self, name, value):
         raise AttributeError("Automaton is immutable")
 
     def _key(self):
         if self.parts:
-            return ("parts", self.parts)
+            return ("parts", self.parts, self.acceptance)
         return (self.num_states, self.initial, self._accepting, self._transitions)
 
     def __eq__(self, other) -> bool:
@@ -244,7 +248,7 @@ class Automaton:
 
     def __repr__(self) -> str:
         if self.parts:
-            return f"Automaton(parts={self.parts!r})"
+            return f"Automaton(parts={self.parts!r}, acceptance={self.acceptance!r})"
         return (f"Automaton({self.num_states}, {self.initial}, {set(self._accepting)!r}, "
                 f"{len(self._transitions)} transitions)")
 
@@ -255,8 +259,9 @@ class Automaton:
                          ((0, 1, target), (0, 0, neg(target)), (1, 1, TRUE)))
 
     @staticmethod
-    def compose(parts) -> "Automaton":
-        """The product of ``parts`` (plain automata) as one composed automaton."""
+    def compose(parts, acceptance=None) -> "Automaton":
+        """The product of ``parts`` (plain automata) as one composed automaton, accepting
+        where every part accepts, or where ``acceptance`` holds (class docstring)."""
         parts = tuple(parts)
         if not parts or any(p.parts for p in parts):
             raise ValueError("compose takes one or more plain automata")
@@ -264,7 +269,7 @@ class Automaton:
         code = 0
         for p in parts:
             code = (code << Automaton.part_width(p)) | p.initial
-        return Automaton(1 << width, code, parts=parts)
+        return Automaton(1 << width, code, parts=parts, acceptance=acceptance)
 
     @staticmethod
     def part_width(part: "Automaton") -> int:
@@ -292,8 +297,17 @@ class Automaton:
     def accepting(self) -> frozenset[int]:
         if self._accepting is None:
             import itertools
-            choices = [sorted(p.accepting) for p in self.parts]
-            acc = frozenset(self.join(c) for c in itertools.product(*choices))
+
+            from symsg.logic.dfa import accepts_tree
+            if self.acceptance is None:
+                choices = [sorted(p.accepting) for p in self.parts]
+                acc = frozenset(self.join(c) for c in itertools.product(*choices))
+            else:
+                acc = frozenset(
+                    self.join(c) for c in itertools.product(*(range(p.num_states)
+                                                             for p in self.parts))
+                    if accepts_tree(self.acceptance,
+                                    [q in p.accepting for p, q in zip(self.parts, c)]))
             object.__setattr__(self, "_accepting", acc)
         return self._accepting
 

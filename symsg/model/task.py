@@ -2,9 +2,11 @@
 
 With a spec, the automaton is the minimal DFA of the spec's formula
 (:func:`symsg.logic.dfa.ltlf_to_dfa`, over the spec's atoms and named
-propositions), or, when the formula is a conjunction whose conjuncts'
-DFAs multiply to many states, their composition: one minimal DFA per
-conjunct (:func:`symsg.logic.dfa.task_automata`, :meth:`Automaton.compose`). Each DFA atom is translated into an IR expression over the
+propositions), or, when the formula is a Boolean combination (a conjunction,
+an implication ``A -> B``, ...) whose parts' DFAs multiply to many states,
+their composition: one minimal DFA per part, accepting where the combination
+holds (:func:`symsg.logic.dfa.task_automata`, :meth:`Automaton.compose`).
+Each DFA atom is translated into an IR expression over the
 state variables: a named proposition through its definition, a ground atom
 ``(pred a b)`` or a nullary predicate ``pred`` through the encoding (static
 atoms are constants), and ``goal`` (unless the spec defines it) as the
@@ -167,5 +169,5 @@ def build_task(resolver: AtomResolver, spec) -> Task:
                          tuple(transitions))
 
     auto = automaton(dfas[0]) if tasks.dfa is not None else \
-        Automaton.compose([automaton(d) for d in dfas])
+        Automaton.compose([automaton(d) for d in dfas], tasks.acceptance)
     return Task(auto, tuple(labels), resolver.warnings, tuple(dfa_atoms))

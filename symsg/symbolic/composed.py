@@ -133,12 +133,25 @@ class ComposedStep:
         return self.aut.step(self.aut.initial, state)
 
     def accepting(self):
-        """0/1 ADD of the accepting automaton states: every part accepts."""
+        """0/1 ADD of the accepting automaton states: every part accepts, or the
+        automaton's ``acceptance`` holds on the parts' acceptance."""
         enc = self.enc
-        f = enc.one
+        sets = []
         for p in self.parts:
             g = enc.zero
             for q in p.part.accepting:
                 g = g | p._eq[q]
-            f = f & g
-        return f
+            sets.append(g)
+
+        def combine(tree):
+            if isinstance(tree, int):
+                return sets[tree]
+            op, args = tree
+            out = enc.one if op == "and" else enc.zero
+            for a in args:
+                out = out & combine(a) if op == "and" else out | combine(a)
+            return out
+
+        if self.aut.acceptance is None:
+            return combine(("and", tuple(range(len(sets)))))
+        return combine(self.aut.acceptance)
