@@ -14,9 +14,11 @@ rejecting sink is among the states when needed).
 
 from __future__ import annotations
 
+import functools
 import heapq
 import logging
 import math
+import operator
 import time
 from dataclasses import dataclass, field
 
@@ -222,16 +224,17 @@ class TaskAutomata:
 Acceptance = "int | tuple[str, tuple]"
 
 
-def accepts_tree(tree, accepted) -> bool:
-    """``tree`` (None: every part) evaluated on the parts' verdicts ``accepted`` (also a
-    composed :class:`symsg.model.ir.Automaton`'s ``acceptance``)."""
+def accepts_tree(tree, accepted):
+    """``tree`` (None: every part) evaluated on the parts' acceptance ``accepted``: verdicts
+    (bools), or 0/1 ADDs of the states where each part accepts (combined by ``&``, ``|``).
+    Also a composed :class:`symsg.model.ir.Automaton`'s ``acceptance``."""
     if tree is None:
-        return all(accepted)
+        tree = ("and", tuple(range(len(accepted))))
     if isinstance(tree, int):
-        return bool(accepted[tree])
+        return accepted[tree]
     op, args = tree
-    vals = (accepts_tree(a, accepted) for a in args)
-    return all(vals) if op == "and" else any(vals)
+    return functools.reduce(operator.and_ if op == "and" else operator.or_,
+                            (accepts_tree(a, accepted) for a in args))
 
 
 def tree_text(tree, names=None) -> str:
@@ -239,10 +242,9 @@ def tree_text(tree, names=None) -> str:
     if isinstance(tree, int):
         return names[tree] if names else f"p{tree}"
     op, args = tree
-    inner = f" {'&' if op == 'and' else '|'} ".join(
-        (f"({t})" if not isinstance(a, int) else t)
-        for a, t in ((a, tree_text(a, names)) for a in args))
-    return inner
+    return (" & " if op == "and" else " | ").join(
+        tree_text(a, names) if isinstance(a, int) else f"({tree_text(a, names)})"
+        for a in args)
 
 
 def acceptance_tree(formula: Formula) -> tuple[object, list[Formula]]:
@@ -255,15 +257,15 @@ def acceptance_tree(formula: Formula) -> tuple[object, list[Formula]]:
     """
     leaves: list[Formula] = []
 
-    def walk(f):
+    def split(f):
         for conjunction in (True, False):
             args = junction_parts(f, conjunction)
             if len(args) > 1:
-                return ("and" if conjunction else "or", tuple(walk(a) for a in args))
+                return ("and" if conjunction else "or", tuple(split(a) for a in args))
         leaves.append(f)
         return len(leaves) - 1
 
-    return walk(formula), leaves
+    return split(formula), leaves
 
 
 def task_automata(formula: Formula, compose_above: int | None = None) -> TaskAutomata:

@@ -35,13 +35,13 @@ class GuardPrinter:
         self._isop: dict = {}
         self._counts: dict[int, int] = {}
         #: literals print by atom name; the levels need not be sorted (``dfa.atom_order``)
-        self._name_order = None if list(aut.atoms) == sorted(aut.atoms) else \
-            {lv: a for lv, a in enumerate(aut.atoms)}
+        self._levels_sorted = list(aut.atoms) == sorted(aut.atoms)
 
     def _by_name(self, cube):
-        if self._name_order is None or len(cube) < 2:
+        if self._levels_sorted or len(cube) < 2:
             return cube
-        return tuple(sorted(cube, key=lambda lit: self._name_order[lit[0]]))
+        atoms = self.aut.atoms
+        return tuple(sorted(cube, key=lambda lit: atoms[lit[0]]))
 
     def _literal(self, level: int, value: bool) -> Formula:
         f = self._literals.get((level, value))

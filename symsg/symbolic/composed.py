@@ -12,6 +12,7 @@ cofactor-and-sum terms instead of 59,049).
 
 from __future__ import annotations
 
+from symsg.logic.dfa import accepts_tree
 from symsg.model import ir
 
 from .encoding import Encoding
@@ -142,16 +143,4 @@ class ComposedStep:
             for q in p.part.accepting:
                 g = g | p._eq[q]
             sets.append(g)
-
-        def combine(tree):
-            if isinstance(tree, int):
-                return sets[tree]
-            op, args = tree
-            out = enc.one if op == "and" else enc.zero
-            for a in args:
-                out = out & combine(a) if op == "and" else out | combine(a)
-            return out
-
-        if self.aut.acceptance is None:
-            return combine(("and", tuple(range(len(sets)))))
-        return combine(self.aut.acceptance)
+        return accepts_tree(self.aut.acceptance, sets)
