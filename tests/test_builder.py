@@ -31,6 +31,7 @@ def explore(game):
     return len(seen), choices, transitions, deadlocks
 
 
+@pytest.mark.slow   # 10 s of pure-Python search; test_library compares this game with the PDDL one
 def test_tictactoe_built_in_python_has_the_published_size():
     game = tictactoe_builder.build()
     states, choices, transitions, deadlocks = explore(game)
