@@ -6,6 +6,8 @@ LTLf on non-empty finite traces, independent of the library.
 
 from __future__ import annotations
 
+import random
+
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -145,3 +147,26 @@ def test_split_formulas_give_the_minimal_dfa_of_their_models(f, ts):
         assert dfa.accepts(t) == holds(f, t), (to_text(f), t)
     check_complete_and_minimal(f)
 
+
+
+def test_pairwise_equality_guard_prints_in_linear_size():
+    """``F`` of "every ai equals bi": its guard's sum of products has 2^n cubes, its diagram
+    3n nodes; factored at the dominators it prints as n two-cube sums."""
+    n = 12
+    pairs = [(f"a{i}", f"b{i}") for i in range(n)]
+    f = parse_ltlf("F (" + " & ".join(f"({a} <-> {b})" for a, b in pairs) + ")")
+    dfa = ltlf_to_dfa(f)
+    assert max(len(t) for t in guard_texts(dfa)) < 40 * n
+    rng = random.Random(7)
+    for _ in range(200):
+        trace = []
+        for _ in range(rng.randint(1, 3)):
+            letter = set()
+            for a, b in pairs:
+                x = rng.random() < 0.5
+                y = x if rng.random() < 0.97 else not x
+                letter |= {a} if x else set()
+                letter |= {b} if y else set()
+            trace.append(frozenset(letter))
+        assert dfa.accepts(trace) == holds(f, trace)
+        assert run(dfa, trace) == holds(f, trace)

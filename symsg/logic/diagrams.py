@@ -209,6 +209,60 @@ class BoolDiagrams(Diagrams):
     def disj(self, u: int, v: int) -> int:
         return self.neg(self.conj(self.neg(u), self.neg(v)))
 
+    def path_count_to(self, u: int, t: int, memo: dict[int, int]) -> int:
+        """The number of paths from ``u`` to the leaf ``t`` (TRUE or FALSE)."""
+        if u < 0:
+            return 1 if u == t else 0
+        r = memo.get(u)
+        if r is None:
+            _, lo, hi = self.nodes[u]
+            r = memo[u] = self.path_count_to(lo, t, memo) + self.path_count_to(hi, t, memo)
+        return r
+
+    def dominator(self, root: int) -> tuple[int, bool] | None:
+        """The highest inner node ``w != root`` that every path from ``root`` to TRUE passes
+        through (``(w, True)``: ``root = root[w := TRUE] & w``, the two over disjoint
+        atoms), or else every path to FALSE (``(w, False)``: ``root = root[w := FALSE] |
+        w``); None if there is none. By path counts: ``w`` dominates the paths to a leaf
+        when the paths through it, ``down(w) * up(w)``, are all of them."""
+        if root < 0:
+            return None
+        order, seen, stack = [], {root}, [root]
+        while stack:
+            n = stack.pop()
+            order.append(n)
+            for c in self.nodes[n][1:]:
+                if c >= 0 and c not in seen:
+                    seen.add(c)
+                    stack.append(c)
+        order.sort(key=lambda n: self.nodes[n][0])
+        down = dict.fromkeys(order, 0)
+        down[root] = 1
+        for n in order:
+            for c in self.nodes[n][1:]:
+                if c >= 0:
+                    down[c] += down[n]
+        ups = {t: {} for t in (TRUE, FALSE)}
+        totals = {t: self.path_count_to(root, t, ups[t]) for t in (TRUE, FALSE)}
+        for n in order[1:]:
+            for t in (TRUE, FALSE):
+                if totals[t] and down[n] * self.path_count_to(n, t, ups[t]) == totals[t]:
+                    return n, t == TRUE
+        return None
+
+    def substitute(self, u: int, w: int, by: int, memo: dict[int, int]) -> int:
+        """``u`` with the node ``w`` replaced by the leaf ``by``."""
+        if u == w:
+            return by
+        if u < 0:
+            return u
+        r = memo.get(u)
+        if r is None:
+            level, lo, hi = self.nodes[u]
+            a = self.substitute(lo, w, by, memo)
+            r = memo[u] = self.mk(level, a, self.substitute(hi, w, by, memo))
+        return r
+
     def isop(self, lower: int, upper: int, memo: dict) -> tuple[list[Cube], int]:
         """An irredundant cover C with lower <= C <= upper, as cubes, and C's diagram.
 

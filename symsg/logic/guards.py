@@ -7,13 +7,27 @@ irredundant sum of products (Minato's ISOP, "Fast generation of prime-
 irredundant covers from binary decision diagrams", IEICE 1993), printed as
 a disjunction of conjunctions of literals, e.g. ``a & !b | c``. Both work on
 hash-consed node ids in pure Python (no BDD package).
+
+A sum of products can be exponential where the diagram is small: "every
+``ai`` equals ``bi``" over n pairs has 2^n cubes and 3n nodes. So a guard is
+first factored at a dominator where its diagram has one: a node ``w`` that
+every path to true (to false) passes through splits the guard into
+``f[w := true] & f_w`` (``f[w := false] | f_w``), two functions of disjoint
+atoms, each printed the same way. "Every ``ai`` equals ``bi``" prints as a
+conjunction of n two-cube sums, in n steps. Factoring never lengthens a
+guard: the primes of a conjunction of functions of disjoint atoms are the
+products of theirs (a sum of products multiplies the sides' cube counts), and
+those of a disjunction are the union of theirs.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from symsg.logic.diagrams import FALSE, TRUE, BoolDiagrams
 from symsg.logic.ltlf_ast import Formula, LAnd, LAtom, LNot, LOr, LTrue
 from symsg.logic.printer import to_text
+from symsg.logic.simplify import junction
 
 #: a state whose diagram has more paths than this gets its guards by one diagram per target
 _MAX_PATHS = 4096
@@ -23,8 +37,9 @@ class GuardPrinter:
     """The guards of a letter automaton (:mod:`symsg.logic.diagrams`) as small formulas.
 
     A guard reached by one path of the state's diagram is that path's cube
-    (in ``simplify``'s canonical form: literals sorted by atom); any other
-    is printed through ISOP on its diagram (:meth:`BoolDiagrams.isop`).
+    (in ``simplify``'s canonical form: literals sorted by atom); any other is
+    factored at its dominators (:meth:`BoolDiagrams.dominator`) and the rest
+    printed through ISOP (:meth:`BoolDiagrams.isop`).
     """
 
     def __init__(self, aut):
@@ -33,6 +48,8 @@ class GuardPrinter:
         self._texts: dict[tuple[int, bool], str] = {}
         self._bool = BoolDiagrams()
         self._isop: dict = {}
+        self._formulas: dict = {}
+        self._printed: dict[int, tuple[str, Formula]] = {}
         self._counts: dict[int, int] = {}
         #: literals print by atom name; the levels need not be sorted (``dfa.atom_order``)
         self._levels_sorted = list(aut.atoms) == sorted(aut.atoms)
@@ -72,14 +89,31 @@ class GuardPrinter:
         return self._literal(*cube[0]) if cube else LTrue()
 
     def _sum_of_products(self, f: int) -> tuple[str, Formula]:
-        """(text, formula) of the Boolean diagram ``f`` as an irredundant sum of products.
+        """(text, formula) of the Boolean diagram ``f``: factored at its dominators
+        (:meth:`_factored`), the rest as irredundant sums of products, in canonical form."""
+        r = self._printed.get(f)
+        if r is None:
+            g = self._formula(f)
+            text = g.text if isinstance(g, _Printed) else to_text(g)
+            r = self._printed[f] = (text, g.formula if isinstance(g, _Printed) else g)
+        return r
 
-        The terms are sorted as ``simplify`` sorts them (``order_key``), so the
-        result is already in canonical form.
-        """
+    def _formula(self, f: int):
+        """:meth:`_sum_of_products`'s formula of ``f`` (a :class:`_Printed` where the sum of
+        products' text is at hand), memoised per diagram node."""
+        g = self._formulas.get(f)
+        if g is None:
+            split = self._bool.dominator(f)
+            g = self._factored(f, split) if split is not None else self._isop_formula(f)
+            self._formulas[f] = g
+        return g
+
+    def _isop_formula(self, f: int) -> "_Printed":
+        """``f`` as an irredundant sum of products, its terms sorted as ``simplify`` sorts
+        them (``order_key``): already in canonical form."""
         cubes, _ = self._bool.isop(f, f, self._isop)
         if len(cubes) == 1:
-            return self.cube_text(cubes[0]), self.cube(cubes[0])
+            return _Printed(self.cube_text(cubes[0]), self.cube(cubes[0]))
         keyed = []
         for c in cubes:
             text = self.cube_text(c)
@@ -87,8 +121,17 @@ class GuardPrinter:
             key = (text[1:], True, text) if negated_literal else (text, False, "")
             keyed.append((key, self.cube(c)))
         keyed.sort(key=lambda k: k[0])
-        return (" | ".join(k[0][2] if k[0][1] else k[0][0] for k in keyed),
-                LOr(tuple(g for _, g in keyed)))
+        return _Printed(" | ".join(k[0][2] if k[0][1] else k[0][0] for k in keyed),
+                        LOr(tuple(g for _, g in keyed)))
+
+    def _factored(self, f: int, split: tuple[int, bool]) -> Formula:
+        """``f`` split at its dominator ``split`` (:meth:`BoolDiagrams.dominator`) into two
+        functions of disjoint atoms, each printed as :meth:`_formula` prints it."""
+        w, conjunctive = split
+        head = self._bool.substitute(f, w, TRUE if conjunctive else FALSE, {})
+        sides = [self._formula(u) for u in (head, w)]
+        return junction(LAnd if conjunctive else LOr,
+                        [g.formula if isinstance(g, _Printed) else g for g in sides])
 
     def _from_cubes(self, cubes) -> int:
         """The Boolean diagram of a disjunction of cubes."""
@@ -119,6 +162,14 @@ class GuardPrinter:
                 rows.append((text, t, g))
         rows.sort(key=lambda r: (r[0], r[1]))
         return rows
+
+
+@dataclass(frozen=True)
+class _Printed:
+    """A formula with its text, when the text is made with it (a sum of products)."""
+
+    text: str
+    formula: Formula
 
 
 def guard_text(f: Formula) -> str:

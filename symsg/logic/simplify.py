@@ -46,8 +46,9 @@ def _negate(f: Formula) -> Formula:
     return LNot(f, span=f.span)
 
 
-def _junction(cls, args, span) -> Formula:
-    """Flatten, fold constants, dedupe, detect complements, sort: one And or Or."""
+def junction(cls, args, span=None) -> Formula:
+    """The simplified And (``cls`` LAnd) or Or of simplified ``args``: flattened, constants
+    folded, deduplicated, complements detected, sorted."""
     unit, zero = (LTrue, LFalse) if cls is LAnd else (LFalse, LTrue)
     flat: dict[Formula, None] = {}
     for g in args:
@@ -77,7 +78,7 @@ def simplify(f: Formula) -> Formula:
     if isinstance(f, LNot):
         return _negate(simplify(f.arg))
     if isinstance(f, (LAnd, LOr)):
-        return _junction(type(f), [simplify(g) for g in f.args], f.span)
+        return junction(type(f), [simplify(g) for g in f.args], f.span)
     if isinstance(f, LImplies):
         a, b = simplify(f.left), simplify(f.right)
         if isinstance(a, LTrue):
