@@ -133,17 +133,6 @@ class GuardPrinter:
         return junction(LAnd if conjunctive else LOr,
                         [g.formula if isinstance(g, _Printed) else g for g in sides])
 
-    def _from_cubes(self, cubes) -> int:
-        """The Boolean diagram of a disjunction of cubes."""
-        b = self._bool
-        f = FALSE
-        for c in cubes:
-            u = TRUE
-            for level, value in reversed(c):
-                u = b.mk(level, FALSE, u) if value else b.mk(level, u, FALSE)
-            f = b.disj(f, u)
-        return f
-
     def rows(self, s: int) -> list[tuple[str, int, Formula]]:
         """``(text, target, guard)`` for state ``s``, sorted by guard text then target."""
         d = self.aut.diagrams
@@ -154,7 +143,7 @@ class GuardPrinter:
                 if len(cs) == 1:
                     rows.append((self.cube_text(cs[0]), t, self.cube(cs[0])))
                 else:
-                    text, g = self._sum_of_products(self._from_cubes(cs))
+                    text, g = self._sum_of_products(self._bool.guard(d, root, t, {}))
                     rows.append((text, t, g))
         else:
             for t in d.targets(root):
