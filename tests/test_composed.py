@@ -18,8 +18,9 @@ from games import close, naive_product, values, wide_games
 from ltlf_oracle import formulas, holds, traces
 from symsg.explicit import solve as explicit_solve
 from symsg.logic.dfa import ltlf_to_dfa, task_automata
-from symsg.logic.ltlf_ast import LAnd, LImplies, LNot, LOr
+from symsg.logic.ltlf_ast import LAnd, LAtom, LImplies, LNot, LOr, substitute
 from symsg.logic.printer import to_text
+from symsg.logic.simplify import simplify
 from symsg.model import ir
 from symsg.symbolic import ORDERS, model_stats, solve
 
@@ -58,6 +59,24 @@ def test_composition_accepts_what_the_minimal_dfa_accepts(f, ts):
     whole = ltlf_to_dfa(f)
     for t in SHORT + ts:                                # every trace up to length 3
         assert tasks.accepts(t) == whole.accepts(t) == holds(f, t), (to_text(f), t)
+
+
+@given(formulas(3, ATOMS), st.permutations(ATOMS), st.permutations(ATOMS))
+def test_parts_equal_up_to_renaming_share_one_construction(f, p, q):
+    """Copies of one formula with permuted atoms are parts of one shape: all but the first
+    get the first's DFA renamed. Each must be the minimal DFA of its own part: the same
+    states, the same verdict on every trace up to length 3, canonical guards whose texts
+    are the printer's, and the same atoms."""
+    copies = [substitute(f, {a: LAtom(b) for a, b in zip(ATOMS, perm)}) for perm in (p, q)]
+    tasks = task_automata(LAnd((f, *copies)), compose_above=0)
+    for part, dfa in tasks.parts:
+        direct = ltlf_to_dfa(part)
+        assert dfa.num_states == direct.num_states and dfa.atoms == direct.atoms
+        for t in SHORT:
+            assert dfa.accepts(t) == direct.accepts(t) == holds(part, t), (to_text(part), t)
+        for (_, _, g), text in zip(dfa.transitions, dfa.texts):
+            assert simplify(g) == g and text == to_text(g)
+    assert tasks.accepts(SHORT[5]) == holds(LAnd((f, *copies)), SHORT[5])
 
 
 def test_an_implication_composes_with_its_assumptions_negated():

@@ -24,9 +24,9 @@ from dataclasses import dataclass, field
 
 from symsg.errors import InputError
 from symsg.logic.diagrams import Diagrams, LetterAutomaton
-from symsg.logic.guards import GuardPrinter
+from symsg.logic.guards import GuardPrinter, guard_text
 from symsg.logic.ltlf_ast import (Formula, LAlways, LAnd, LAtom, LEventually, LNext, LOr,
-                                  LWeakNext, atoms, eval_prop, walk)
+                                  LWeakNext, atoms, eval_prop, substitute, walk)
 from symsg.logic.minimise import minimise, product
 from symsg.logic.progression import Progression, atom_manager, progression_automaton
 from symsg.logic.simplify import nnf, simplify
@@ -166,6 +166,31 @@ def atom_order(formula: Formula) -> tuple[str, ...]:
     return tuple(seen)
 
 
+def atom_shape(formula: Formula) -> tuple[Formula, tuple[str, ...]]:
+    """``formula`` with its atoms renamed ``#0``, ``#1``, ... in order of first appearance
+    (names no LTLf file can hold), and the atoms in that order. Two formulas of one shape
+    are equal up to the renaming of atoms that maps the one's order to the other's."""
+    names = atom_order(formula)
+    return substitute(formula, {a: LAtom(f"#{i}") for i, a in enumerate(names)}), names
+
+
+def renamed(dfa: "DFA", mapping: dict[str, str]) -> "DFA":
+    """``dfa`` with its atoms renamed by the bijection ``mapping``: the minimal DFA of the
+    renamed formula, since renaming maps models to models. The guards are renamed and put
+    back in canonical form, and each state's transitions sorted by guard text then
+    target, as :func:`to_dfa` sorts them."""
+    subst = {a: LAtom(b) for a, b in mapping.items()}
+    rows = []
+    for src, dst, g in dfa.transitions:
+        h = simplify(substitute(g, subst))
+        rows.append((src, guard_text(h), dst, h))
+    rows.sort(key=lambda r: r[:3])
+    return DFA(atoms=tuple(sorted(mapping[a] for a in dfa.atoms)), num_states=dfa.num_states,
+               initial=dfa.initial, accepting=dfa.accepting,
+               transitions=tuple((src, dst, h) for src, _, dst, h in rows),
+               texts=tuple(text for _, text, _, _ in rows))
+
+
 def to_dfa(aut: LetterAutomaton) -> "DFA":
     """A letter automaton with its guards printed as small formulas (sorted per state); its
     atoms listed sorted, whatever the diagrams' levels."""
@@ -278,7 +303,21 @@ def task_automata(formula: Formula, compose_above: int | None = None) -> TaskAut
     if len(leaves) == 1:
         dfa = ltlf_to_dfa(formula)
         return TaskAutomata(((formula, dfa),), dfa.num_states, dfa)
-    parts = tuple((c, ltlf_to_dfa(c)) for c in leaves)
+    made: dict[Formula, tuple[DFA, tuple[str, ...]]] = {}
+    parts = []
+    for c in leaves:
+        shape, names = atom_shape(c)
+        if shape in made:
+            dfa, first = made[shape]
+            parts.append((c, renamed(dfa, dict(zip(first, names)))))
+        else:
+            dfa = ltlf_to_dfa(c)
+            made[shape] = (dfa, names)
+            parts.append((c, dfa))
+    parts = tuple(parts)
+    if len(made) < len(leaves):
+        log.info("task: %d parts of %d shapes (equal up to a renaming of atoms)",
+                 len(leaves), len(made))
     bound = math.prod(d.num_states for _, d in parts)
     whole = ltlf_to_dfa(formula) if bound <= compose_above else None
     conjunction = tree[0] == "and" and all(isinstance(a, int) for a in tree[1])
