@@ -226,10 +226,10 @@ def test_dd_strategy_file_gives_the_same_choices_as_the_json_listing(tmp_path):
 
 def test_timeout_exits_3_with_the_current_bounds(tmp_path):
     gen = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "generate.py"), "pickplace",
-                          "--objects", "3", "--locations", "9", "--scenario", "prob", "--lost", "0.02",
+                          "--objects", "4", "--locations", "8", "--scenario", "prob", "--lost", "0.02",
                           "--out", tmp_path], capture_output=True, text=True, cwd=NEUTRAL)
     assert gen.returncode == 0, gen.stderr
-    # 3 x 9: the phases before iteration take a fraction of the 3 s even on a loaded
+    # 4 x 8: the phases before iteration take a fraction of the 3 s even on a loaded
     # machine, the iteration several times more
     r = symsg("solve", tmp_path / "problem.pddl", tmp_path / "spec.ltlf", "--engine", "symbolic",
               "--sound", "--timeout", "3", "--json")
