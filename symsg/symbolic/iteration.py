@@ -407,95 +407,6 @@ class _Deflation(_EndComponentBound):
         return m.ite(self.z, upper.min(b.max(0.0)), upper)
 
 
-class _LowerGuess:
-    """Raise the lower bound by a verified extrapolation of its geometric tail.
-
-    Where the human persists with probability 0.95 per round (pickplace-lost), the
-    lower iterate's distance to the value shrinks by a constant factor ``r`` per sweep:
-    the sweeps ``G`` are then a power iteration, the error lined up with one vector,
-    and the value is about ``l + d r / (1 - r)``, ``d = G(l_prev) - l_prev`` the last
-    sweep's change. The guess ``h = max(l, min(u, l + THETA d r / (1 - r)))`` takes
-    ``THETA`` of that remaining distance, and one more sweep checks it.
-
-    The check: ``h < G(h)`` strictly on the states ``S`` where ``h > l``. Then ``h`` is
-    below the value ``val``: let ``D = max (h - val)`` be positive and ``s`` a state
-    where it is reached. Off ``S``, ``h = l <= val``, so ``s`` is in ``S``. A sweep is
-    monotone, leaves ``val`` where it is and raises by at most ``D`` what is raised by
-    ``D`` (each of its updates does), so ``G(h)(s) <= G(val + D)(s) <= val(s) + D =
-    h(s)``, against ``h(s) < G(h)(s)``. So ``D <= 0``, whatever end components the game
-    has: where the maximiser can stay forever, a raised ``h`` is its own update. In
-    the geometric regime, ``G(h) - h`` is ``(1 - THETA) (1 - r)`` times the remaining
-    error, positive on every unconverged state. The checking sweep is not lost: after a
-    pass, ``G(h) <= G(val) = val`` is the next lower iterate. A sweep rounds to its grid
-    (:class:`Sweeps`) as ``max(h, rounded G(h))``, so where it is above ``h`` the sweep
-    itself was. States that fail the check keep ``l`` and the rest is checked again,
-    :data:`GUESS_ROUNDS` sweeps at most; states whose last change is within
-    :data:`GUESS_NOISE` grid steps are not raised (rounding, not a tail). Tried once the
-    ratio of the last changes at the initial state holds steady (:data:`GUESS_STEADY`)
-    over :data:`GUESS_EVERY` sweeps, and never for Jacobi steps (where a state that
-    copies its successor's value is its own update, so the check would fail).
-    """
-
-    def __init__(self, ctx: Context, sub: Undecided):
-        self.ctx, self.sub = ctx, sub
-        self.at_s0: list[float] = []
-
-    def propose(self, lower, new_lower, upper, eps: float, grid: int | None = None):
-        """The guess from the sweep ``lower -> new_lower`` (sweeps rounding to the grid
-        ``2**-grid``, or None), or None (no steady tail)."""
-        ctx, m = self.ctx, self.ctx.m
-        self.at_s0.append(ctx.value_at_initial(new_lower))
-        x = self.at_s0[-GUESS_EVERY:]
-        if len(x) < GUESS_EVERY:
-            return None
-        d = [b - a for a, b in zip(x, x[1:])]
-        if min(d) <= 0:
-            return None
-        ratios = [b / a for a, b in zip(d, d[1:])]
-        r = ratios[-1]
-        if not 0 < r < GUESS_MAX_RATIO or max(ratios) - min(ratios) > GUESS_STEADY:
-            return None
-        if d[-1] * r / (1 - r) <= eps:      # the sweeps are about to close the gap
-            return None
-        self.at_s0.clear()
-        d = new_lower - lower
-        if grid is not None:            # changes at the rounding grid are not a tail
-            d = m.ite(d.gt(GUESS_NOISE * 2.0 ** -grid), d, m.const(0.0))
-        step = d * (THETA * r / (1 - r))
-        return m.ite(self.sub.maybe, (new_lower + step).min(upper).max(new_lower), new_lower)
-
-    def check(self, sweep: "Sweeps", new_lower, h):
-        """``(G(h), sweeps)`` for the guess ``h`` cut down until it passes the check, or
-        ``(None, sweeps)`` when no rounds are left (``new_lower`` stays the iterate)."""
-        ctx, m = self.ctx, self.ctx.m
-        zero = ctx.enc.zero
-        raised = self.sub.maybe & h.gt(new_lower)
-        for k in range(1, GUESS_ROUNDS + 1):
-            if raised == zero:
-                return None, k - 1
-            after = sweep(h)
-            failed = raised.and_not(after.gt(h))
-            if failed == zero:
-                log.info("interval iteration: lower bound at s0 %.6g -> %.6g by a verified "
-                         "guess", ctx.value_at_initial(new_lower), ctx.value_at_initial(after))
-                return after, k
-            h = m.ite(failed, new_lower, h)
-            raised = raised.and_not(failed)
-        return None, GUESS_ROUNDS
-
-
-#: :class:`_LowerGuess`: the share of the extrapolated remaining distance it takes, the
-#: sweeps of steady ratios it waits for (and between guesses), how steady (largest minus
-#: smallest of the last ratios), the largest ratio worth it, and the checking sweeps
-THETA = 0.9
-GUESS_EVERY = 4
-GUESS_STEADY = 0.02
-GUESS_MAX_RATIO = 0.99
-GUESS_ROUNDS = 2
-#: ... and it leaves the states whose last change is at most GUESS_NOISE grid steps
-GUESS_NOISE = 4
-
-
 #: :func:`interval_iteration` deflates after the first sweeps and then after every
 #: DEFLATE_EVERY-th: deflation is sound at any frequency, and deflating every few
 #: sweeps needs as many sweeps as deflating every one (pickplace-lost), at a fraction
@@ -504,11 +415,8 @@ DEFLATE_EVERY = 4
 #: ... its spacing doubling while a deflation lowers the bound at s0 by at most
 #: eps / DEFLATE_IDLE (the sweeps alone bring it down; deflation is sound at any schedule)
 DEFLATE_IDLE = 16
-#: ... and sweeps the upper bound at least every UPPER_EVERY-th sweep, and at every sweep
-#: once the gap at s0 is more than UPPER_BEHIND times the lower bound's last move there
-#: (the lower bound is nearly there: a verified guess brought it)
+#: ... and sweeps the upper bound at least every UPPER_EVERY-th sweep
 UPPER_EVERY = 4
-UPPER_BEHIND = 4
 
 
 def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
@@ -520,14 +428,11 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
     are rounded to the grid of approximate sweeps (:func:`value_iteration`), the lower
     down and the upper up, so both stay bounds.
     The explicit engine runs the same algorithm (``explicit.iteration.
-    interval_iteration``) by Jacobi steps; here the lower bound is also raised by
-    verified guesses where its tail is geometric (:class:`_LowerGuess`). Returns
-    ``(lower, upper, iterations, certified)``."""
+    interval_iteration``). Returns ``(lower, upper, iterations, certified)``."""
     m, maybe = ctx.m, sub.maybe
     sweep = Sweeps(ctx, sub, sweeps)
     down = UpperSweeps(sweep)
     deflate = _Deflation(ctx, sub)
-    guess = _LowerGuess(ctx, sub)
     lower, upper = v, m.ite(maybe, m.const(cap), v)
     it = 0
     moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
@@ -541,22 +446,14 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
             return lower, upper, it, False
         it += 1
         ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
-        stepped = new_lower = sweep(lower)
-        h = None if sweep.mode == "jacobi" else guess.propose(lower, stepped, upper, eps,
-                                                               sweep.grid)
-        if h is not None:
-            checked, extra = guess.check(sweep, stepped, h)
-            it += extra
-            new_lower = stepped if checked is None else checked
+        new_lower = sweep(lower)
         # the upper bound's sweep and deflation each cost about as much as the lower sweep:
-        # it is swept while it moves at least as much as the lower bound, while the lower
-        # bound is far closer than it, and every UPPER_EVERY-th sweep regardless; deflated
-        # at first, then on a schedule whose spacing doubles while deflating does not lower
-        # it at s0, and whenever its sweep left it where it was at s0 (only deflation can
-        # move it then)
+        # it is swept while it moves at least as much as the lower bound, and every
+        # UPPER_EVERY-th sweep regardless; deflated at first, then on a schedule whose
+        # spacing doubles while deflating does not lower it at s0, and whenever its sweep
+        # left it where it was at s0 (only deflation can move it then)
         new_upper = upper
-        if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0 \
-                or up - lo > UPPER_BEHIND * moved[0]:
+        if it <= DEFLATE_EVERY or moved[1] >= moved[0] or it % UPPER_EVERY == 0:
             new_upper = down(upper)
             swept = ctx.value_at_initial(new_upper)
             stuck = swept >= up
@@ -571,10 +468,9 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
                     log.info("interval iteration: bounds stationary at [%g, %g]; "
                              "not certified", lo, up)
                     return lower, upper, it, False
-        # the grid and the upper bound's schedule follow what the sweep moved, not a guess
         if sweep.mode != "jacobi":
-            refine_grid(ctx, sweep, lower, stepped)
-        moved = [ctx.value_at_initial(stepped) - lo,
+            refine_grid(ctx, sweep, lower, new_lower)
+        moved = [ctx.value_at_initial(new_lower) - lo,
                  up - ctx.value_at_initial(new_upper) if new_upper is not upper else moved[1]]
         lower, upper = new_lower, new_upper
 
