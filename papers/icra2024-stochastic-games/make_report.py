@@ -311,7 +311,7 @@ def scaling_sound_table() -> str:
     small, large = read("scaling-sound"), read("scaling-sound-large")
     cmd = ("python benchmarks/scaling.py --sizes 3x7,3x9,3x11,3x13,4x8,4x10,4x11 --scenarios "
            "lost --engines symbolic,symbolic-sound --repeat 3 --out scaling-sound; the same "
-           "with --sizes 5x8,5x9,3x25,3x30 --out scaling-sound-large, one run each")
+           "with --sizes 3x25,5x9 --out scaling-sound-large, and 5x8,3x30 with one run each")
     if small is None and large is None:
         return missing(cmd)
     rows = (small or []) + (large or [])
