@@ -14,10 +14,10 @@ first factored at a dominator where its diagram has one: a node ``w`` that
 every path to true (to false) passes through splits the guard into
 ``f[w := true] & f_w`` (``f[w := false] | f_w``), two functions of disjoint
 atoms, each printed the same way. "Every ``ai`` equals ``bi``" prints as a
-conjunction of n two-cube sums, in n steps. Factoring never lengthens a
-guard: the primes of a conjunction of functions of disjoint atoms are the
-products of theirs (a sum of products multiplies the sides' cube counts), and
-those of a disjunction are the union of theirs.
+conjunction of n two-cube sums, in n steps. The primes of a conjunction of
+functions of disjoint atoms are the products of theirs, so its sum of products
+multiplies the sides' cube counts where the factored form adds them; those of
+a disjunction are the union of theirs, which the factored form lists.
 """
 
 from __future__ import annotations
@@ -88,9 +88,10 @@ class GuardPrinter:
                                for lit in self._by_name(cube)]))
         return self._literal(*cube[0]) if cube else LTrue()
 
-    def _sum_of_products(self, f: int) -> tuple[str, Formula]:
-        """(text, formula) of the Boolean diagram ``f``: factored at its dominators
-        (:meth:`_factored`), the rest as irredundant sums of products, in canonical form."""
+    def _guard(self, f: int) -> tuple[str, Formula]:
+        """(text, formula) of the guard whose Boolean diagram is ``f``: factored at its
+        dominators (:meth:`_factored`), the rest as irredundant sums of products, in
+        canonical form."""
         r = self._printed.get(f)
         if r is None:
             g = self._formula(f)
@@ -99,7 +100,7 @@ class GuardPrinter:
         return r
 
     def _formula(self, f: int):
-        """:meth:`_sum_of_products`'s formula of ``f`` (a :class:`_Printed` where the sum of
+        """:meth:`_guard`'s formula of ``f`` (a :class:`_Printed` where the sum of
         products' text is at hand), memoised per diagram node."""
         g = self._formulas.get(f)
         if g is None:
@@ -143,11 +144,11 @@ class GuardPrinter:
                 if len(cs) == 1:
                     rows.append((self.cube_text(cs[0]), t, self.cube(cs[0])))
                 else:
-                    text, g = self._sum_of_products(self._bool.guard(d, root, t, {}))
+                    text, g = self._guard(self._bool.guard(d, root, t, {}))
                     rows.append((text, t, g))
         else:
             for t in d.targets(root):
-                text, g = self._sum_of_products(self._bool.guard(d, root, t, {}))
+                text, g = self._guard(self._bool.guard(d, root, t, {}))
                 rows.append((text, t, g))
         rows.sort(key=lambda r: (r[0], r[1]))
         return rows
