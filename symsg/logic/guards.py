@@ -22,8 +22,6 @@ a disjunction are the union of theirs, which the factored form lists.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from symsg.logic.diagrams import FALSE, TRUE, BoolDiagrams
 from symsg.logic.ltlf_ast import Formula, LAnd, LAtom, LNot, LOr, LTrue
 from symsg.logic.printer import to_text
@@ -48,8 +46,8 @@ class GuardPrinter:
         self._texts: dict[tuple[int, bool], str] = {}
         self._bool = BoolDiagrams()
         self._isop: dict = {}
-        self._formulas: dict = {}
-        self._printed: dict[int, tuple[str, Formula]] = {}
+        self._formulas: dict[int, Formula] = {}
+        self._guard_texts: dict[int, str] = {}
         self._counts: dict[int, int] = {}
         #: literals print by atom name; the levels need not be sorted (``dfa.atom_order``)
         self._levels_sorted = list(aut.atoms) == sorted(aut.atoms)
@@ -92,16 +90,14 @@ class GuardPrinter:
         """(text, formula) of the guard whose Boolean diagram is ``f``: factored at its
         dominators (:meth:`_factored`), the rest as irredundant sums of products, in
         canonical form."""
-        r = self._printed.get(f)
-        if r is None:
-            g = self._formula(f)
-            text = g.text if isinstance(g, _Printed) else to_text(g)
-            r = self._printed[f] = (text, g.formula if isinstance(g, _Printed) else g)
-        return r
+        g = self._formula(f)
+        text = self._guard_texts.get(f)
+        if text is None:
+            text = self._guard_texts[f] = to_text(g)
+        return text, g
 
-    def _formula(self, f: int):
-        """:meth:`_guard`'s formula of ``f`` (a :class:`_Printed` where the sum of
-        products' text is at hand), memoised per diagram node."""
+    def _formula(self, f: int) -> Formula:
+        """:meth:`_guard`'s formula of ``f``, memoised per diagram node."""
         g = self._formulas.get(f)
         if g is None:
             split = self._bool.dominator(f)
@@ -109,12 +105,14 @@ class GuardPrinter:
             self._formulas[f] = g
         return g
 
-    def _isop_formula(self, f: int) -> "_Printed":
+    def _isop_formula(self, f: int) -> Formula:
         """``f`` as an irredundant sum of products, its terms sorted as ``simplify`` sorts
-        them (``order_key``): already in canonical form."""
+        them (``order_key``): already in canonical form. Its text, made on the way, is
+        kept for :meth:`_guard`."""
         cubes, _ = self._bool.isop(f, f, self._isop)
         if len(cubes) == 1:
-            return _Printed(self.cube_text(cubes[0]), self.cube(cubes[0]))
+            self._guard_texts[f] = self.cube_text(cubes[0])
+            return self.cube(cubes[0])
         keyed = []
         for c in cubes:
             text = self.cube_text(c)
@@ -122,17 +120,15 @@ class GuardPrinter:
             key = (text[1:], True, text) if negated_literal else (text, False, "")
             keyed.append((key, self.cube(c)))
         keyed.sort(key=lambda k: k[0])
-        return _Printed(" | ".join(k[0][2] if k[0][1] else k[0][0] for k in keyed),
-                        LOr(tuple(g for _, g in keyed)))
+        self._guard_texts[f] = " | ".join(k[0][2] if k[0][1] else k[0][0] for k in keyed)
+        return LOr(tuple(g for _, g in keyed))
 
     def _factored(self, f: int, split: tuple[int, bool]) -> Formula:
         """``f`` split at its dominator ``split`` (:meth:`BoolDiagrams.dominator`) into two
         functions of disjoint atoms, each printed as :meth:`_formula` prints it."""
         w, conjunctive = split
         head = self._bool.substitute(f, w, TRUE if conjunctive else FALSE, {})
-        sides = [self._formula(u) for u in (head, w)]
-        return junction(LAnd if conjunctive else LOr,
-                        [g.formula if isinstance(g, _Printed) else g for g in sides])
+        return junction(LAnd if conjunctive else LOr, [self._formula(u) for u in (head, w)])
 
     def rows(self, s: int) -> list[tuple[str, int, Formula]]:
         """``(text, target, guard)`` for state ``s``, sorted by guard text then target."""
@@ -152,14 +148,6 @@ class GuardPrinter:
                 rows.append((text, t, g))
         rows.sort(key=lambda r: (r[0], r[1]))
         return rows
-
-
-@dataclass(frozen=True)
-class _Printed:
-    """A formula with its text, when the text is made with it (a sum of products)."""
-
-    text: str
-    formula: Formula
 
 
 def guard_text(f: Formula) -> str:
