@@ -77,6 +77,9 @@ def test_sweeps_converge_to_the_explicit_value(game, objective, mode, approximat
 
 
 def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypatch):
+    # without the loop passes, which on so small an instance keep the exact iterates near
+    # their converged size by themselves
+    monkeypatch.setattr(iteration, "LOOP_PASSES", 0)
     game = pickplace_game(3, 7, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
     sizes: list[int] = []
@@ -118,7 +121,8 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
 def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
     game = pickplace_game(3, 6, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
-    ref = explicit.solve(game, "pmax", sound=True, epsilon=1e-8).value
+    res = explicit.solve(game, "pmax", sound=True, epsilon=1e-8)
+    ref, upper = res.value, res.upper      # the value is certified below ``upper``
     runs = {}
     for mode in ("chained", "gauss-seidel", "jacobi"):
         sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), mode)
@@ -128,11 +132,31 @@ def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
         assert ok
         runs[mode] = n
         assert ctx.value_at_initial(v) == pytest.approx(ref, abs=1e-6)
-        assert ctx.value_at_initial(v) <= ref + 1e-9
+        assert ctx.value_at_initial(v) <= upper + 1e-12
     # a chained sweep follows a plan (move, grasp, move, place) in one pass (108 sweeps
     # against 306; 84 when the robot's wait at TERM was a batch of its own, before
     # transitions.absorb_unchanged put it with the moves to TERM)
     assert runs["chained"] * 2.5 < runs["gauss-seidel"] < runs["jacobi"]
+
+
+def test_loop_passes_take_fewer_sweeps_to_the_same_value_on_pickplace_lost(monkeypatch):
+    game = pickplace_game(3, 6, "lost")
+    ctx, maxer, maybe, v0 = _stage(game, "pmax")
+    res = explicit.solve(game, "pmax", sound=True, epsilon=1e-8)
+    ref, upper = res.value, res.upper
+    runs = {}
+    for passes in (0, iteration.LOOP_PASSES):
+        monkeypatch.setattr(iteration, "LOOP_PASSES", passes)
+        sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer))
+        assert sweep.loop_classes is not None
+        v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-8,
+                                             100_000, sweeps=sweep)
+        assert ok
+        runs[passes] = n
+        assert ctx.value_at_initial(v) == pytest.approx(ref, abs=1e-6)
+        assert ctx.value_at_initial(v) <= upper + 1e-12
+    # the human's holding cycle: one step of its tail per pass, not per two batches
+    assert runs[iteration.LOOP_PASSES] * 1.5 < runs[0]
 
 
 def test_expensive_chains_fall_back_to_gauss_seidel(monkeypatch):

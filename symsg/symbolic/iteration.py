@@ -82,6 +82,14 @@ class Sweeps:
     The minimiser is updated after every batch: updating it less often saves
     no sweeps. Where a chained sweep costs many Jacobi steps and the large
     phase is short, Jacobi steps win (:data:`MAX_CHAIN_COST`).
+
+    A chained sweep ends with :data:`LOOP_PASSES` passes of the connectors and the
+    minimiser (while they change the iterate): the shortest cycle of the game, a move
+    answered by the opponent. A persistent opponent keeps the play in such a cycle
+    (pick-and-place: the human holds an object and goes on, quitting with 5% at each
+    step), and there the iterate gains one step of the cycle's geometric tail per
+    pass; inside the chain only every other batch is a move. A pass costs two of the
+    chain's updates, and the tail takes fewer sweeps.
     """
 
     def __init__(self, ctx: Context, sub: Undecided, mode: str = "chained",
@@ -115,6 +123,9 @@ class Sweeps:
         # [[]]: a maximiser without choices still gets the minimiser's updates
         self.batches = (chain if mode == "chained" else flat) or [[]]
         self.batch_classes = [affine_classes(b) for b in self.batches]
+        #: the connectors' classes, passed again at the end of a chained sweep (or None)
+        self.loop_classes = (affine_classes([it for b in connectors for it in b])
+                             if mode == "chained" and connectors else None)
         #: None, or k: approximate sweeps on the grid 2**-k (set by :func:`value_iteration`)
         self.grid: int | None = None
         #: sweeps round value ADDs of at least this many nodes (:func:`next_round_min`)
@@ -157,10 +168,19 @@ class Sweeps:
         start = v
         for classes in self.batch_classes:
             v = self._min(self._max(v, classes))
+        if self.loop_classes is not None:
+            for _ in range(LOOP_PASSES):
+                nv = self._min(self._max(v, self.loop_classes))
+                if nv == v:
+                    break
+                v = nv
         return self._rounded(start, v)
 
 
 SWEEPS = ("chained", "gauss-seidel", "jacobi")
+#: passes of the connectors and the minimiser that end a chained sweep (:class:`Sweeps`):
+#: on pickplace-lost 4 to 8 take a fifth fewer sweeps and time than none, more the same
+LOOP_PASSES = 6
 #: a chained sweep costing more Jacobi steps than this (group evaluations, the
 #: minimiser's counted after every batch) falls back to Gauss-Seidel by player: on
 #: pick-and-place a chained sweep costs a handful of steps, on tic-tac-toe (a batch
