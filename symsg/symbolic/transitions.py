@@ -187,14 +187,13 @@ class Effect:
             return f.restrict(self.cofactor_cube)
         cases = self.cases if self.cases is not None else self.pre_cases
         if cases is not None:
-            # the conditions are disjoint, so the terms have disjoint supports: "+" joins
-            # values exactly ("|" would not: Cudd_addOr returns 0 for 0.5 | 0), "|" sets
-            boolean = f.is_boolean_known
-            out = None
-            for cond, eff in cases:
-                g = cond & f.restrict(eff.cofactor_cube)
-                out = g if out is None else (out | g if boolean else out + g)
-            return self.enc.zero if out is None else out      # no case: empty care set
+            # the conditions are disjoint: one if-then-else per case, 0 where none holds
+            # (one operation per case, where masking and summing took two)
+            m = self.enc.m
+            out = self.enc.zero
+            for cond, eff in reversed(cases):
+                out = m.ite(cond, f.restrict(eff.cofactor_cube), out)
+            return out      # no case: empty care set
         return (f.permute(self.swap) * self.relation).sum_abstract(self._nxt_vars)
 
     def post(self, states):
