@@ -179,7 +179,7 @@ class Sweeps:
 
 SWEEPS = ("chained", "gauss-seidel", "jacobi")
 #: passes of the connectors and the minimiser that end a chained sweep (:class:`Sweeps`):
-#: on pickplace-lost 4 to 8 take a fifth fewer sweeps and time than none, more the same
+#: a handful, since past the cycle's tail the other batches must move the values again
 LOOP_PASSES = 6
 #: a chained sweep costing more Jacobi steps than this (group evaluations, the
 #: minimiser's counted after every batch) falls back to Gauss-Seidel by player: on
