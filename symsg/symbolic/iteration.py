@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import logging
 import time
 
-from . import qualitative
+from . import levels, qualitative
 from .context import Context
 from .qvalues import INF, affine_classes, bellman, extremum, optimal
 from .strategy import restricted_guards
@@ -439,6 +439,24 @@ DEFLATE_IDLE = 16
 UPPER_EVERY = 4
 
 
+def _level(sub: Undecided, part) -> Undecided:
+    return Undecided(part, sub.guards, sub.maxer, sub.reward)
+
+
+def levelled_value_iteration(ctx: Context, sub: Undecided, v, eps: float,
+                             max_iterations: int, sweeps: str = "chained"):
+    """:func:`value_iteration` level by level (:func:`levels.levels`, deepest first, each
+    from the values of the deeper ones). Returns ``(v, iterations, converged)``."""
+    it, ok = 0, True
+    for part in levels.levels(ctx, sub.maybe, sub.guards):
+        v, n, ok = value_iteration(ctx, _level(sub, part), v, eps, max_iterations - it,
+                                   sweeps=sweeps)
+        it += n
+        if not ok:
+            break
+    return v, it, ok
+
+
 def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
                        cap: float, sweeps: str = "chained"):
     """Sound bounds for probabilities: the lower iterate ascends from ``v`` by
@@ -447,13 +465,69 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
     midpoint is then within ``eps`` of the value). Both
     are rounded to the grid of approximate sweeps (:func:`value_iteration`), the lower
     down and the upper up, so both stay bounds.
-    The explicit engine runs the same algorithm (``explicit.iteration.
-    interval_iteration``). Returns ``(lower, upper, iterations, certified)``."""
-    m, maybe = ctx.m, sub.maybe
+
+    Level by level (:func:`levels.levels`): each closed level but the initial state's
+    (the last) is iterated until its bounds are at most ``eps`` apart on all its states
+    (:func:`_close_level`), its values then fixed; the initial state's level goes on
+    until the gap at the initial state is ``2 eps``. Every level's iterates are bounds
+    whatever the deeper levels' gaps (they are bounds too), so the certificate is the
+    final gap alone. The explicit engine runs the same algorithm on one level
+    (``explicit.iteration.interval_iteration``). Returns ``(lower, upper, iterations,
+    certified)``."""
+    m = ctx.m
+    parts = levels.levels(ctx, sub.maybe, sub.guards)
+    lower, upper = v, m.ite(sub.maybe, m.const(cap), v)
+    done = 0
+    for part in parts[:-1]:
+        lower, upper, n = _close_level(ctx, _level(sub, part), lower, upper, eps,
+                                       max_iterations - done, sweeps)
+        done += n
+    lower, upper, n, cert = _interval(ctx, _level(sub, parts[-1]), lower, upper, eps,
+                                      max_iterations - done, sweeps)
+    return lower, upper, done + n, cert
+
+
+def _close_level(ctx: Context, sub: Undecided, lower, upper, eps: float,
+                 max_iterations: int, sweeps: str):
+    """Interval iteration on a closed level that does not hold the initial state: both
+    bounds swept and the upper deflated every time (where the maximiser can idle, as the
+    robot alone once the human has stopped, one end component holds the whole level and
+    only deflation brings the upper bound down, by one exit's step at a time), until they
+    are at most ``eps`` apart on all its states or stationary (the initial state's level
+    decides the certificate). Returns ``(lower, upper, iterations)``."""
+    m, zero = ctx.m, ctx.enc.zero
     sweep = Sweeps(ctx, sub, sweeps)
     down = UpperSweeps(sweep)
     deflate = _Deflation(ctx, sub)
-    lower, upper = v, m.ite(maybe, m.const(cap), v)
+    it = 0
+    while it < max_iterations:
+        if m.ite(sub.maybe, upper - lower, 0.0).gt(eps) == zero:
+            break
+        it += 1
+        ctx.check_time("iterate", {"iterations": it})
+        new_lower = sweep(lower)
+        new_upper = deflate(new_lower, down(upper), it)
+        if new_lower == lower and new_upper == upper:
+            if sweep.grid is not None:
+                sweep.grid = None           # the grid may hold the upper bound up: exact
+            elif it > deflate.next // 2:
+                log.info("interval iteration: a level's bounds are stationary")
+                break
+            continue
+        if sweep.mode != "jacobi":
+            refine_grid(ctx, sweep, lower, new_lower)
+        lower, upper = new_lower, new_upper
+    log.info("interval iteration: a closed level in %d sweeps", it)
+    return lower, upper, it
+
+
+def _interval(ctx: Context, sub: Undecided, lower, upper, eps: float, max_iterations: int,
+              sweeps: str):
+    """:func:`interval_iteration` on the initial state's level, from ``lower`` and
+    ``upper``."""
+    sweep = Sweeps(ctx, sub, sweeps)
+    down = UpperSweeps(sweep)
+    deflate = _Deflation(ctx, sub)
     it = 0
     moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
     every = due = DEFLATE_EVERY   # deflation's schedule: at ``due``, then ``every`` on

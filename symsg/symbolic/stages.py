@@ -225,6 +225,10 @@ def iterate_stage(ctx: Context, st: Stage, v, *, epsilon: float, sound: bool,
         lower, upper, it, cert = iteration.interval_iteration(
             ctx, st, v, epsilon, max_iterations, st.cap, sweeps=sweeps)
         follow = lower
+    elif not st.reward:
+        lower, it, _ = iteration.levelled_value_iteration(ctx, st, v, epsilon,
+                                                          max_iterations, sweeps=sweeps)
+        upper, cert, follow = lower, False, lower
     else:
         lower, it, _ = iteration.value_iteration(ctx, st, v, epsilon, max_iterations,
                                                  sweeps=sweeps)
