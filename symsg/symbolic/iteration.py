@@ -147,13 +147,18 @@ class Sweeps:
         return m.ite(self.region[1 - self.maxer], acc, v)
 
     def _rounded(self, old, new):
-        """``new`` rounded down to the grid (if any) when it is large, never below ``old``."""
+        """``new`` rounded down to the grid (if any) when it is large, never below ``old``;
+        ``new`` itself, and no grid from then on, where the rounding would hide every change
+        (then the grid is too coarse for the changes: :func:`refine_grid` sets it again)."""
         if self.grid is None:
             return new
         n = new.node_count()
         if n < self.round_min:
             return new
         out = old.max(new.round_down(self.grid))
+        if out == old and new != old:
+            self.grid = None
+            return new
         self.round_min = next_round_min(n, out.node_count(), self.round_min)
         return out
 
@@ -448,13 +453,25 @@ def levelled_value_iteration(ctx: Context, sub: Undecided, v, eps: float,
     """:func:`value_iteration` level by level (:func:`levels.levels`, deepest first, each
     from the values of the deeper ones). Returns ``(v, iterations, converged)``."""
     it, ok = 0, True
-    for part in levels.levels(ctx, sub.maybe, sub.guards):
+    for k, part in enumerate(levels.levels(ctx, sub.maybe, sub.guards)):
+        sweep = _level_sweeps(ctx, _level(sub, part), sweeps, k)
         v, n, ok = value_iteration(ctx, _level(sub, part), v, eps, max_iterations - it,
-                                   sweeps=sweeps)
+                                   sweeps=sweep)
         it += n
         if not ok:
             break
     return v, it, ok
+
+
+def _level_sweeps(ctx: Context, sub: Undecided, mode: str, k: int) -> Sweeps:
+    """The sweeps of the ``k``-th level: after the first, on the grid ``2**-GRID_BELOW_CHANGE``
+    from the start (the first change of a probability is at most 1): the deeper levels'
+    converged values carry all their digits, and the first sweep's ADD would hold every
+    mixture of them."""
+    sweep = Sweeps(ctx, sub, mode)
+    if k and sweep.mode != "jacobi":
+        sweep.grid = GRID_BELOW_CHANGE
+    return sweep
 
 
 def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
@@ -478,17 +495,19 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
     parts = levels.levels(ctx, sub.maybe, sub.guards)
     lower, upper = v, m.ite(sub.maybe, m.const(cap), v)
     done = 0
-    for part in parts[:-1]:
+    for k, part in enumerate(parts[:-1]):
         lower, upper, n = _close_level(ctx, _level(sub, part), lower, upper, eps,
-                                       max_iterations - done, sweeps)
+                                       max_iterations - done,
+                                       _level_sweeps(ctx, _level(sub, part), sweeps, k))
         done += n
-    lower, upper, n, cert = _interval(ctx, _level(sub, parts[-1]), lower, upper, eps,
-                                      max_iterations - done, sweeps)
+    last = _level(sub, parts[-1])
+    lower, upper, n, cert = _interval(ctx, last, lower, upper, eps, max_iterations - done,
+                                      _level_sweeps(ctx, last, sweeps, len(parts) - 1))
     return lower, upper, done + n, cert
 
 
 def _close_level(ctx: Context, sub: Undecided, lower, upper, eps: float,
-                 max_iterations: int, sweeps: str):
+                 max_iterations: int, sweep: Sweeps):
     """Interval iteration on a closed level that does not hold the initial state: both
     bounds swept and the upper deflated every time (where the maximiser can idle, as the
     robot alone once the human has stopped, one end component holds the whole level and
@@ -496,7 +515,6 @@ def _close_level(ctx: Context, sub: Undecided, lower, upper, eps: float,
     are at most ``eps`` apart on all its states or stationary (the initial state's level
     decides the certificate). Returns ``(lower, upper, iterations)``."""
     m, zero = ctx.m, ctx.enc.zero
-    sweep = Sweeps(ctx, sub, sweeps)
     down = UpperSweeps(sweep)
     deflate = _Deflation(ctx, sub)
     it = 0
@@ -522,10 +540,9 @@ def _close_level(ctx: Context, sub: Undecided, lower, upper, eps: float,
 
 
 def _interval(ctx: Context, sub: Undecided, lower, upper, eps: float, max_iterations: int,
-              sweeps: str):
+              sweep: Sweeps):
     """:func:`interval_iteration` on the initial state's level, from ``lower`` and
-    ``upper``."""
-    sweep = Sweeps(ctx, sub, sweeps)
+    ``upper``, by ``sweep``."""
     down = UpperSweeps(sweep)
     deflate = _Deflation(ctx, sub)
     it = 0
