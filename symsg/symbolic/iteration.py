@@ -148,8 +148,8 @@ class Sweeps:
 
     def _rounded(self, old, new):
         """``new`` rounded down to the grid (if any) when it is large, never below ``old``;
-        ``new`` itself, and no grid from then on, where the rounding would hide every change
-        (then the grid is too coarse for the changes: :func:`refine_grid` sets it again)."""
+        ``new`` itself where the rounding would hide every change (the grid is then too
+        coarse for the changes, and :func:`refine_grid` refines it from this change)."""
         if self.grid is None:
             return new
         n = new.node_count()
@@ -157,7 +157,6 @@ class Sweeps:
             return new
         out = old.max(new.round_down(self.grid))
         if out == old and new != old:
-            self.grid = None
             return new
         self.round_min = next_round_min(n, out.node_count(), self.round_min)
         return out
