@@ -171,9 +171,12 @@ def strategy_tolerance(reward: bool, epsilon: float) -> float:
 
     Costs: ``max(epsilon, 1e-9)`` (relative), as the explicit engine, so that a proper
     choice tied with a free cycle's (iterated from above) is not lost to rounding.
-    Probabilities: 1e-9. The wider tolerance there lets the progress rule pick
+    Probabilities: ``max(epsilon / 10, 1e-9)``. The iterate strategies follow is within
+    the certified gap of the value, not within 1e-9: a tolerance far below the gap keeps
+    an arbitrary subset of the optimal choices, whose sets are large ADDs (and so is the
+    progress attractor over them); a tolerance of the gap lets the progress rule pick
     slower plans, whose strategy check takes longer for the same strategy value."""
-    return max(epsilon, 1e-9) if reward else 1e-9
+    return max(epsilon, 1e-9) if reward else max(epsilon / 10, 1e-9)
 
 
 def _near_optimal_proper(ctx: Context, st: Stage, v, epsilon: float, max_iterations: int,
