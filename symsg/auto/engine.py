@@ -155,18 +155,20 @@ def _choose(pipe: Pipeline, t_start: float) -> Result:
     while done < PROBE_ITERATIONS:
         t1 = time.perf_counter()
         v, k, converged, nn = pipe.symbolic_iterate(st, v, min(1, o.max_iterations - done))
-        last = time.perf_counter() - t1
+        last = time.perf_counter() - t1 - (pipe.level_seconds if not done else 0.0)
         done += k
         nodes += nn
         if converged or (done >= 3 and nodes[-1] * COMPRESSION > num) \
-                or time.perf_counter() - t0 > limit:
+                or time.perf_counter() - t0 - pipe.level_seconds > limit:
             break
-    probe_s = time.perf_counter() - t0
+    probe_s = time.perf_counter() - t0 - pipe.level_seconds
     step = last if done > 1 else probe_s     # the first sweep pays for warming caches
     half = nodes[len(nodes) // 2] if nodes else 1
     growth = nodes[-1] / max(1, half) if nodes else 1.0
     measured.update(probe_iterations=done, probe_value_nodes=nodes,
-                    probe_s_per_iteration=step, probe_growth=growth)
+                    probe_s_per_iteration=step, probe_growth=growth,
+                    probe_level_sweeps=pipe.level_sweeps)
+    done += pipe.level_sweeps                # the deeper levels' sweeps count as iterations
     if converged:
         reason = f"symbolic iteration converged within the {done}-iteration probe"
         return _symbolic(pipe, st, reason, measured, v, done)

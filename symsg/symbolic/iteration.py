@@ -462,6 +462,20 @@ def levelled_value_iteration(ctx: Context, sub: Undecided, v, eps: float,
     return v, it, ok
 
 
+def deeper_levels_first(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
+                        mode: str = "chained"):
+    """Plain iteration of every level of ``sub`` but the initial state's (the last), from
+    ``v``: ``(v, iterations, the last level's sweeps)``, for a caller that sweeps the last
+    level itself (``auto``'s probe). Probabilities only: costs keep one level."""
+    parts = [sub.maybe] if sub.reward else levels.levels(ctx, sub.maybe, sub.guards)
+    it = 0
+    for k, part in enumerate(parts[:-1]):
+        v, n, _ = value_iteration(ctx, _level(sub, part), v, eps, max_iterations - it,
+                                  sweeps=_level_sweeps(ctx, _level(sub, part), mode, k))
+        it += n
+    return v, it, _level_sweeps(ctx, _level(sub, parts[-1]), mode, len(parts) - 1)
+
+
 def _level_sweeps(ctx: Context, sub: Undecided, mode: str, k: int) -> Sweeps:
     """The sweeps of the ``k``-th level: after the first, on the grid ``2**-GRID_BELOW_CHANGE``
     from the start (the first change of a probability is at most 1): the deeper levels'

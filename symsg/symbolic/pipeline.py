@@ -75,6 +75,10 @@ class Pipeline:
         self.stages = self.stats["dd_nodes"]
         self.partial: dict = {}
         self._sweep = None            # symbolic_iterate's iteration.Sweeps, built on first use
+        #: sweeps and seconds symbolic_iterate spent on the deeper levels before its first
+        #: measured sweep
+        self.level_sweeps = 0
+        self.level_seconds = 0.0
 
     @contextmanager
     def bounds_on_limit(self):
@@ -112,13 +116,17 @@ class Pipeline:
 
     def symbolic_iterate(self, st: Stage, v, iterations: int):
         """Plain symbolic iteration from ``v`` for at most ``iterations`` sweeps (the
-        chained sweeps the symbolic engine runs): returns (value ADD, sweeps done,
-        converged, node count per sweep)."""
+        chained sweeps the symbolic engine runs) of the initial state's level: returns
+        (value ADD, sweeps done, converged, node count per sweep). The first call solves
+        the deeper levels first (``iteration.deeper_levels_first``, the order of the
+        engine's iteration), their sweeps counted in :attr:`level_sweeps`."""
         ctx = self.ctx
-        if self._sweep is None:
-            self._sweep = iteration.Sweeps(ctx, st)
-        nodes: list[int] = []
         t0 = time.perf_counter()
+        if self._sweep is None:
+            v, self.level_sweeps, self._sweep = iteration.deeper_levels_first(
+                ctx, st, v, self.options.epsilon, self.options.max_iterations)
+            self.level_seconds = time.perf_counter() - t0
+        nodes: list[int] = []
         done = 0
         converged = False
         while done < iterations:
