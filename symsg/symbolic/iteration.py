@@ -450,16 +450,12 @@ def _level(sub: Undecided, part) -> Undecided:
 def levelled_value_iteration(ctx: Context, sub: Undecided, v, eps: float,
                              max_iterations: int, sweeps: str = "chained"):
     """:func:`value_iteration` level by level (:func:`levels.levels`, deepest first, each
-    from the values of the deeper ones). Returns ``(v, iterations, converged)``."""
-    it, ok = 0, True
-    for k, part in enumerate(levels.levels(ctx, sub.maybe, sub.guards)):
-        sweep = _level_sweeps(ctx, _level(sub, part), sweeps, k)
-        v, n, ok = value_iteration(ctx, _level(sub, part), v, eps, max_iterations - it,
-                                   sweeps=sweep)
-        it += n
-        if not ok:
-            break
-    return v, it, ok
+    from the values of the deeper ones). Returns ``(v, iterations, converged)``: a deeper
+    level that does not converge has spent every iteration, and the last one gets none."""
+    v, it, sweep = deeper_levels_first(ctx, sub, v, eps, max_iterations, sweeps)
+    v, n, ok = value_iteration(ctx, _level(sub, sweep.maybe), v, eps, max_iterations - it,
+                               sweeps=sweep)
+    return v, it + n, ok
 
 
 def deeper_levels_first(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
