@@ -118,6 +118,17 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
     assert jacobi.grid is None
 
 
+def _sweeps_to_the_value(ctx, maybe, maxer, v0, sweep, ref, upper) -> int:
+    """Plain iteration by ``sweep`` to 1e-8: converged, within 1e-6 of ``ref`` and below the
+    certified ``upper``; returns its sweeps."""
+    v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-8, 100_000,
+                                         sweeps=sweep)
+    assert ok
+    assert ctx.value_at_initial(v) == pytest.approx(ref, abs=1e-6)
+    assert ctx.value_at_initial(v) <= upper + 1e-12
+    return n
+
+
 def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
     game = pickplace_game(3, 6, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
@@ -127,12 +138,7 @@ def test_chained_sweeps_beat_jacobi_on_pickplace_lost():
     for mode in ("chained", "gauss-seidel", "jacobi"):
         sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer), mode)
         assert sweep.mode == mode
-        v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-8,
-                                             100_000, sweeps=sweep)
-        assert ok
-        runs[mode] = n
-        assert ctx.value_at_initial(v) == pytest.approx(ref, abs=1e-6)
-        assert ctx.value_at_initial(v) <= upper + 1e-12
+        runs[mode] = _sweeps_to_the_value(ctx, maybe, maxer, v0, sweep, ref, upper)
     # a chained sweep follows a plan (move, grasp, move, place) in one pass (108 sweeps
     # against 306; 84 when the robot's wait at TERM was a batch of its own, before
     # transitions.absorb_unchanged put it with the moves to TERM)
@@ -149,12 +155,7 @@ def test_loop_passes_take_fewer_sweeps_to_the_same_value_on_pickplace_lost(monke
         monkeypatch.setattr(iteration, "LOOP_PASSES", passes)
         sweep = iteration.Sweeps(ctx, _sub(ctx, maybe, maxer))
         assert sweep.loop_classes is not None
-        v, n, ok = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-8,
-                                             100_000, sweeps=sweep)
-        assert ok
-        runs[passes] = n
-        assert ctx.value_at_initial(v) == pytest.approx(ref, abs=1e-6)
-        assert ctx.value_at_initial(v) <= upper + 1e-12
+        runs[passes] = _sweeps_to_the_value(ctx, maybe, maxer, v0, sweep, ref, upper)
     # the human's holding cycle: one step of its tail per pass, not per two batches
     assert runs[iteration.LOOP_PASSES] * 1.5 < runs[0]
 
