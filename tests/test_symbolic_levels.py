@@ -13,15 +13,17 @@ from test_symbolic_sweeps import _stage
 
 from symsg import explicit
 from symsg.model import ir
-from symsg.symbolic import engine, iteration, levels
+from symsg.symbolic import contraction, engine, iteration, levels
 
 
 @st.composite
-def stopping_games(draw):
+def stopping_games(draw, contracting: bool = False):
     """Random graph games on states ``s0 .. s(n-1)`` with a flag ``stop`` that some outcomes
     raise and none lowers: ``stop = 1`` is absorbing; moves may be allowed before it,
     after it or both, so the stopped game differs from the rest (pick-and-place's human
-    at TERM in small). The target is a set of states, reached in either phase."""
+    at TERM in small). The target is a set of states, reached in either phase.
+    ``contracting``: every move before the stop raises it with positive probability (the
+    human who quits with 5% at every step), so every play leaves that phase."""
     n = draw(st.integers(3, 7))
     owners = [draw(st.integers(0, 1)) for _ in range(n)]
     variables = (ir.Variable("turn", ("robot", "human"), "turn"),
@@ -37,7 +39,7 @@ def stopping_games(draw):
             continue
         for k in range(draw(st.integers(1, 3))):
             probs = draw(st.sampled_from([(1.0,), (0.5, 0.5), (0.3, 0.7), (0.2, 0.3, 0.5)]))
-            r = draw(st.sampled_from([0.0, 0.25, 0.25, 0.5]))
+            r = draw(st.sampled_from([0.25, 0.5] if contracting else [0.0, 0.25, 0.25, 0.5]))
             outs = []
             for p in probs:
                 j = draw(state)
@@ -45,7 +47,9 @@ def stopping_games(draw):
                 outs.append(ir.Outcome(p * (1 - r), step))
                 if r:
                     outs.append(ir.Outcome(p * r, step + (ir.Assign(2, 1),)))
-            when = draw(st.sampled_from([None, None, 0, 1]))
+            # contracting: a move before the stop in every state (no deadlock's loop)
+            when = (None if contracting and k == 0
+                    else draw(st.sampled_from([None, None, 0, 1])))
             guard = ir.conj(ir.Eq(0, owners[i]), ir.Eq(1, i),
                             *(() if when is None else (ir.Eq(2, when),)))
             actions.append(ir.Action(f"m{i}_{k}", owners[i], guard, tuple(outs), 1.0))
@@ -106,7 +110,8 @@ def test_levels_partition_the_undecided_states_and_no_move_goes_up(game, objecti
                 assert k2 is None or k2 <= k      # a deeper level (solved before) or decided
 
 
-@given(stopping_games(), st.sampled_from(["pmax", "pmin"]))
+@given(st.one_of(stopping_games(), stopping_games(contracting=True)),
+       st.sampled_from(["pmax", "pmin"]))
 def test_levelled_iterations_reach_the_explicit_value(game, objective):
     ctx, maxer, maybe, v0 = _stage(game, objective)
     ref = explicit.solve(game, objective, sound=True, epsilon=1e-8)
@@ -129,6 +134,8 @@ def test_the_stopped_human_is_a_level_of_its_own_on_pickplace_lost(monkeypatch):
     ref = explicit.solve(game, "pmax", sound=True, epsilon=1e-8)
     sub = iteration.Undecided(maybe, ctx.guards, maxer, False)
     runs = {}
+    # the levels alone, without the contraction bound on the human's level
+    monkeypatch.setattr(contraction, "exit_bound", lambda *args, **kw: (0, 0.0))
     for split in (True, False):
         if not split:
             monkeypatch.setattr(levels, "levels", lambda ctx, maybe, guards: [maybe])

@@ -17,7 +17,10 @@ the engines agree by construction. Probabilities: interval iteration
 (:func:`interval_iteration`; Kelmendi, Kraemer, Kretinsky, Weininger, "Value
 Iteration for Simple Stochastic Games", CAV 2018), the lower iterate by sweeps from
 below, the upper by the same sweeps from above (:class:`UpperSweeps`), deflated on end
-components (:class:`_Deflation`), where the greatest fixpoint is not the value.
+components (:class:`_Deflation`), where the greatest fixpoint is not the value;
+on a last level that every play leaves, the upper bound comes from the lower iterate
+by the contraction of the ``n``-step game instead (:mod:`.contraction`), a bound the
+explicit engine does not use (both certify).
 Expected costs: :func:`proper_cost_iteration`, down from the certified cost of a
 proper strategy, with the lower bound raised on zero-cost end components
 (:class:`_Inflation`).
@@ -28,9 +31,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import logging
+import math
 import time
 
-from . import levels, qualitative
+from . import contraction, levels, qualitative
 from .context import Context
 from .qvalues import INF, affine_classes, bellman, extremum, optimal
 from .strategy import restricted_guards
@@ -497,22 +501,95 @@ def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iteratio
     (:func:`_close_level`), its values then fixed; the initial state's level goes on
     until the gap at the initial state is ``2 eps``. Every level's iterates are bounds
     whatever the deeper levels' gaps (they are bounds too), so the certificate is the
-    final gap alone. The explicit engine runs the same algorithm on one level
-    (``explicit.iteration.interval_iteration``). Returns ``(lower, upper, iterations,
+    final gap alone. Where every play leaves the initial state's level
+    (:func:`contraction.exit_bound`), it is solved by :func:`_contracting` instead, and
+    the deeper levels are closed to ``eps * CLOSE_SHARE``. The explicit engine runs the
+    two-sided algorithm on one level (``explicit.iteration.interval_iteration``). Returns ``(lower, upper, iterations,
     certified)``."""
     m = ctx.m
     parts = levels.levels(ctx, sub.maybe, sub.guards)
     lower, upper = v, m.ite(sub.maybe, m.const(cap), v)
+    last = _level(sub, parts[-1])
+    steps, q = contraction.exit_bound(ctx, last.maybe, last.guards)
+    # the contraction bound of the last level carries the deeper levels' gaps whole
+    close = eps * CLOSE_SHARE if q > 0 else eps
     done = 0
     for k, part in enumerate(parts[:-1]):
-        lower, upper, n = _close_level(ctx, _level(sub, part), lower, upper, eps,
+        lower, upper, n = _close_level(ctx, _level(sub, part), lower, upper, close,
                                        max_iterations - done,
                                        _level_sweeps(ctx, _level(sub, part), sweeps, k))
         done += n
-    last = _level(sub, parts[-1])
+    sweep = _level_sweeps(ctx, last, sweeps, len(parts) - 1)
+    if q > 0:
+        lower, upper, n, cert = _contracting(ctx, last, lower, upper, eps,
+                                             max_iterations - done, sweep, steps, q)
+        done += n
+        if cert is not None:
+            return lower, upper, done, cert
     lower, upper, n, cert = _interval(ctx, last, lower, upper, eps, max_iterations - done,
-                                      _level_sweeps(ctx, last, sweeps, len(parts) - 1))
+                                      sweep)
     return lower, upper, done + n, cert
+
+
+#: where the last level contracts (:func:`_contracting`), the deeper levels are closed
+#: to this share of epsilon: their gap passes whole into the last level's bound
+CLOSE_SHARE = 0.25
+
+
+def _verdict(ctx: Context, lower, upper, eps: float, it: int, max_iterations: int,
+             what: str):
+    """The bounds at the initial state after ``it`` sweeps and whether the iteration
+    ends: True (certified: at most ``2 eps`` apart), False (no iterations left), or None
+    (go on: the time limit is checked, with these bounds as the partial result)."""
+    lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
+    if up - lo <= 2 * eps:
+        log.info("%s: %d sweeps, gap %.3g", what, it, up - lo)
+        return lo, up, True
+    if it >= max_iterations:
+        return lo, up, False
+    ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it + 1})
+    return lo, up, None
+
+
+def _contracting(ctx: Context, sub: Undecided, lower, upper, eps: float,
+                 max_iterations: int, sweep: Sweeps, steps: int, q: float):
+    """The initial state's level where every play leaves it (``steps``, ``q``:
+    :func:`contraction.exit_bound`): lower sweeps only, and the contraction bound
+    (:func:`contraction.contraction_upper`) once the lower iterate's change is small
+    enough for it to certify, again each time the change has shrunk fourfold. Returns
+    ``(lower, upper, iterations, certified)``, ``certified`` None where the bound stops
+    improving (the deeper levels' gaps dominate it, or the lower iterate is stationary):
+    :func:`_interval` then goes on from both bounds."""
+    m = ctx.m
+    factor = (1.0 - q) / q
+    it = 0
+    # the lower iterate's change at which to try the bound (q = 1: at once)
+    due = 4 * eps / factor if factor > 0 else math.inf
+    last_d = None
+    while True:
+        _, _, verdict = _verdict(ctx, lower, upper, eps, it, max_iterations,
+                                 "contraction bound")
+        if verdict is not None:
+            return lower, upper, it, verdict
+        it += 1
+        new_lower = sweep(lower)
+        change = max(m.ite(sub.maybe, new_lower - lower, m.const(0.0)).leaves())
+        if sweep.mode != "jacobi":
+            refine_grid(ctx, sweep, lower, new_lower)
+        lower = new_lower
+        if change > due:
+            continue
+        upper, d = contraction.contraction_upper(ctx, sub.maybe, sub.guards, sub.maxer,
+                                                 lower, upper, steps, q)
+        log.info("contraction bound after %d sweeps: change %.3g, D %.3g, bounds at s0 "
+                 "[%.9f, %.9f]", it, change, d, ctx.value_at_initial(lower),
+                 ctx.value_at_initial(upper))
+        if change == 0.0 or (last_d is not None and d > last_d / 2):
+            if ctx.value_at_initial(upper) - ctx.value_at_initial(lower) > 2 * eps:
+                log.info("contraction bound: stops improving; interval iteration goes on")
+                return lower, upper, it, None
+        last_d = d
+        due = change / 4
 
 
 def _close_level(ctx: Context, sub: Undecided, lower, upper, eps: float,
@@ -558,14 +635,11 @@ def _interval(ctx: Context, sub: Undecided, lower, upper, eps: float, max_iterat
     moved = [1.0, 1.0]        # the last change of the lower and of the upper bound at s0
     every = due = DEFLATE_EVERY   # deflation's schedule: at ``due``, then ``every`` on
     while True:
-        lo, up = ctx.value_at_initial(lower), ctx.value_at_initial(upper)
-        if up - lo <= 2 * eps:
-            log.info("interval iteration: %d sweeps, gap %.3g", it, up - lo)
-            return lower, upper, it, True
-        if it >= max_iterations:
-            return lower, upper, it, False
+        lo, up, verdict = _verdict(ctx, lower, upper, eps, it, max_iterations,
+                                   "interval iteration")
+        if verdict is not None:
+            return lower, upper, it, verdict
         it += 1
-        ctx.check_time("iterate", {"lower": lo, "upper": up, "iterations": it})
         new_lower = sweep(lower)
         # the upper bound's sweep and deflation each cost about as much as the lower sweep:
         # it is swept while it moves at least as much as the lower bound, and every
