@@ -146,3 +146,36 @@ def test_the_stopped_human_is_a_level_of_its_own_on_pickplace_lost(monkeypatch):
         runs[split] = n
     # the robot alone converges in a few sweeps; with it, the rest takes fewer
     assert runs[True] < runs[False]
+
+
+def test_the_first_sweeps_of_a_later_level_round_after_every_batch(monkeypatch):
+    monkeypatch.setattr(iteration, "ROUND_MIN_NODES", 0)      # round every value ADD
+    game = pickplace_game(3, 7, "lost")
+    ctx, maxer, maybe, v0 = _stage(game, "pmax")
+    ref = explicit.solve(game, "pmax", sound=True, epsilon=1e-8)
+    sub = iteration.Undecided(maybe, ctx.guards, maxer, False)
+    v, _, sweep = iteration.deeper_levels_first(ctx, sub, v0, 1e-8, 100_000, "chained")
+    assert sweep.batch_rounding == iteration.LEVEL_BATCH_ROUNDING and sweep.grid
+    sizes: list[int] = []
+    real = iteration.Sweeps._min
+
+    def traced(self, x):
+        out = real(self, x)
+        sizes.append(out.node_count())
+        return out
+    monkeypatch.setattr(iteration.Sweeps, "_min", traced)
+    peaks, results = {}, {}
+    for rounding in (0, 1):
+        sweep.batch_rounding = rounding
+        sizes.clear()
+        results[rounding] = sweep(v)
+        peaks[rounding] = max(sizes)
+    assert sweep.batch_rounding == 0          # counted down
+    assert peaks[1] < peaks[0]
+    # rounded down, never below the start: between it and the unrounded sweep's result
+    assert (v - results[1]).gt(1e-15) == ctx.enc.zero
+    assert (results[1] - results[0]).gt(1e-15) == ctx.enc.zero
+    lo, up, _, cert = iteration.interval_iteration(ctx, sub, v0, 1e-6, 100_000, 1.0)
+    assert cert
+    assert ctx.value_at_initial(lo) <= ref.upper + 1e-9
+    assert ctx.value_at_initial(up) >= ref.lower - 1e-9

@@ -134,6 +134,8 @@ class Sweeps:
         self.grid: int | None = None
         #: sweeps round value ADDs of at least this many nodes (:func:`next_round_min`)
         self.round_min = ROUND_MIN_NODES
+        #: how many sweeps to come round after every batch, not only at their end
+        self.batch_rounding = 0
         self.min_classes = affine_classes(self.groups[1 - maxer])
 
     def _max(self, v, classes):
@@ -169,13 +171,18 @@ class Sweeps:
         """One sweep (see the class docstring); with :attr:`grid` set (never for Jacobi
         steps), an approximate one: its result rounded down to multiples of ``2**-grid``,
         and not below its start (:func:`value_iteration`). Rounding once per sweep, not
-        after every batch: per batch, the ADDs are no smaller and the extra operations cost."""
+        after every batch: per batch, the ADDs are no smaller and the extra operations
+        cost; except in the first :attr:`batch_rounding` sweeps (:func:`_level_sweeps`)."""
         if self.mode == "jacobi":
             return self.ctx.m.ite(self.maybe, bellman(self.ctx, v, self.guards, self.maxer,
                                                       self.reward, self.delta), v)
         start = v
+        per_batch = self.batch_rounding > 0 and self.grid is not None
+        self.batch_rounding = max(0, self.batch_rounding - 1)
         for classes in self.batch_classes:
             v = self._min(self._max(v, classes))
+            if per_batch and v.node_count() >= ROUND_MIN_NODES:
+                v = start.max(v.round_down(self.grid))
         if self.loop_classes is not None:
             for _ in range(LOOP_PASSES):
                 nv = self._min(self._max(v, self.loop_classes))
@@ -478,13 +485,22 @@ def deeper_levels_first(ctx: Context, sub: Undecided, v, eps: float, max_iterati
 
 def _level_sweeps(ctx: Context, sub: Undecided, mode: str, k: int) -> Sweeps:
     """The sweeps of the ``k``-th level: after the first, on the grid ``2**-GRID_BELOW_CHANGE``
-    from the start (the first change of a probability is at most 1): the deeper levels'
-    converged values carry all their digits, and the first sweep's ADD would hold every
-    mixture of them."""
+    from the start (the first change of a probability is at most 1), rounded after every
+    batch in the first :data:`LEVEL_BATCH_ROUNDING` sweeps: the deeper levels' converged
+    values carry all their digits, and the first sweeps' ADDs would hold every mixture
+    of them."""
     sweep = Sweeps(ctx, sub, mode)
     if k and sweep.mode != "jacobi":
         sweep.grid = GRID_BELOW_CHANGE
+        sweep.batch_rounding = LEVEL_BATCH_ROUNDING
     return sweep
+
+
+#: the first sweeps of a level after the first round after every batch: from 0 they
+#: mix the deeper levels' values batch after batch, and unrounded the chain's ADDs grow
+#: to 20 times the sweep's rounded result (pickplace-lost 6x10: 83,671 nodes with
+#: 4,758 values inside the first sweep, 4,064 nodes at its end)
+LEVEL_BATCH_ROUNDING = 3
 
 
 def interval_iteration(ctx: Context, sub: Undecided, v, eps: float, max_iterations: int,
