@@ -300,7 +300,8 @@ def certified_table() -> str:
                     value(r.get("value")) if ok else "–", "yes" if cert else "no",
                     num(r.get("iterations")), secs(r.get("time_total_s")),
                     num(r.get("peak_rss_mb"), 0),
-                    f"{peer} {peer_s:g} s" if peer_s else f"{peer} timeout", ratio])
+                    f"{peer} {peer_s:g} s" if peer_s
+                    else f"{peer} timeout" if peer != "–" else "not run", ratio])
     return table(["size", "states", "engine", "mode", "status", "lower", "upper", "value",
                   "certified", "iterations", "wall (s)", "RSS (MB)",
                   "PRISM-games best (not certified)", "PRISM / symsg"], out)
