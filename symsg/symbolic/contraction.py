@@ -53,19 +53,22 @@ def exit_bound(ctx: Context, within, guards, max_steps: int = MAX_EXIT_STEPS):
         return 0, 0.0
     classes = [player_classes(ctx, guards, p) for p in (0, 1)]
     p = m.ite(within, m.const(0.0), m.const(1.0))
+    stay = within            # where both players can keep the play in ``within`` so far
     for n in range(1, max_steps + 1):
         u = ctx.step.back(p)
         mins = [extremum(m, classes[pl], u, False, False) for pl in (0, 1)]
         mins = [m.const(1.0) if x is None else x for x in mins]
-        new = m.ite(within, m.ite(ctx.turn_is(0), mins[0], mins[1]), m.const(1.0))
-        q = min(new.leaves())
+        p = m.ite(within, m.ite(ctx.turn_is(0), mins[0], mins[1]), m.const(1.0))
+        q = min(p.leaves())
         if q > 0.0:
             log.info("levels: every play leaves the level within %d steps with "
                      "probability >= %.4g", n, q)
             return n, q
-        if new == p:
+        # the states that can stay k steps shrink with k; once they stop, they stay forever
+        new_stay = within.and_not(p.gt(0.0))
+        if new_stay == stay:
             break
-        p = new
+        stay = new_stay
     return 0, 0.0
 
 
