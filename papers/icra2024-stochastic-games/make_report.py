@@ -539,9 +539,11 @@ def memory_table() -> str:
                        "--out scaling-lost")
     per_t = _explicit_bytes_per_transition(lost)
     measured = {r["instance"]: r for r in lost if r["engine"] == "explicit" and r["status"] == "ok"}
+    frontier = read("frontier") or []       # certified, beyond five objects
     out = []
-    for r in plain + lost:
-        if r.get("engine") != "symbolic" or r.get("status") != "ok" or int(r["objects"]) < 5:
+    for r in plain + lost + frontier:
+        if r.get("engine") not in ("symbolic", "symbolic-sound") or r.get("status") != "ok" \
+                or int(r["objects"]) < 5:
             continue
         ex = measured.get(r["instance"])
         need = float(ex["peak_rss_mb"]) * 2**20 if ex else per_t * float(r["transitions"])
