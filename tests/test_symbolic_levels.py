@@ -175,6 +175,12 @@ def test_the_first_sweeps_of_a_later_level_round_after_every_batch(monkeypatch):
     # rounded down, never below the start: between it and the unrounded sweep's result
     assert (v - results[1]).gt(1e-15) == ctx.enc.zero
     assert (results[1] - results[0]).gt(1e-15) == ctx.enc.zero
+    # a grid so coarse that rounding would undo every batch: the batches' changes stay
+    monkeypatch.setattr(iteration, "BATCH_GROWTH", 0)
+    monkeypatch.setattr(iteration, "LOOP_PASSES", 0)         # the batches alone
+    sweep.grid, sweep.batch_rounding = 0, 1
+    coarse = sweep(v)
+    assert coarse != v and (v - coarse).gt(1e-15) == ctx.enc.zero
     lo, up, _, cert = iteration.interval_iteration(ctx, sub, v0, 1e-6, 100_000, 1.0)
     assert cert
     assert ctx.value_at_initial(lo) <= ref.upper + 1e-9

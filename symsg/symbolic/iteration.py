@@ -179,10 +179,15 @@ class Sweeps:
         start = v
         per_batch = self.batch_rounding > 0 and self.grid is not None
         self.batch_rounding = max(0, self.batch_rounding - 1)
+        # a batch's result is rounded where it has grown past BATCH_GROWTH times the start
+        big = max(ROUND_MIN_NODES, BATCH_GROWTH * start.node_count()) if per_batch else 0
         for classes in self.batch_classes:
-            v = self._min(self._max(v, classes))
-            if per_batch and v.node_count() >= ROUND_MIN_NODES:
-                v = start.max(v.round_down(self.grid))
+            new = self._min(self._max(v, classes))
+            if per_batch and new != v and new.node_count() >= big:
+                rounded = start.max(new.round_down(self.grid))
+                # where the rounding hides the batch's whole change, the change stays
+                new = new if rounded == v else rounded
+            v = new
         if self.loop_classes is not None:
             for _ in range(LOOP_PASSES):
                 nv = self._min(self._max(v, self.loop_classes))
@@ -193,6 +198,11 @@ class Sweeps:
 
 
 SWEEPS = ("chained", "gauss-seidel", "jacobi")
+#: in the first sweeps of a later level (:attr:`Sweeps.batch_rounding`), a batch's result
+#: is rounded once it has this many times the sweep start's nodes: where the values only
+#: gain digits (tic-tac-toe, whose levels are left in one step), rounding them delays the
+#: level's convergence and saves nothing
+BATCH_GROWTH = 2
 #: passes of the connectors and the minimiser that end a chained sweep (:class:`Sweeps`):
 #: a handful, since past the cycle's tail the other batches must move the values again
 LOOP_PASSES = 6
