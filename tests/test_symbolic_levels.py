@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from games import game_choices, naive_product, wide_games
 from scaling import pickplace_game
-from test_symbolic_sweeps import _stage
+from test_symbolic_sweeps import _stage, _trace_sizes
 
 from symsg import explicit
 from symsg.model import ir
@@ -156,14 +156,7 @@ def test_the_first_sweeps_of_a_later_level_round_after_every_batch(monkeypatch):
     sub = iteration.Undecided(maybe, ctx.guards, maxer, False)
     v, _, sweep = iteration.deeper_levels_first(ctx, sub, v0, 1e-8, 100_000, "chained")
     assert sweep.batch_rounding == iteration.LEVEL_BATCH_ROUNDING and sweep.grid
-    sizes: list[int] = []
-    real = iteration.Sweeps._min
-
-    def traced(self, x):
-        out = real(self, x)
-        sizes.append(out.node_count())
-        return out
-    monkeypatch.setattr(iteration.Sweeps, "_min", traced)
+    sizes = _trace_sizes(monkeypatch, "_min")
     peaks, results = {}, {}
     for rounding in (0, 1):
         sweep.batch_rounding = rounding

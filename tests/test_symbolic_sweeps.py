@@ -36,6 +36,20 @@ def _sub(ctx, maybe, maxer):
     return iteration.Undecided(maybe, ctx.guards, maxer, False)
 
 
+def _trace_sizes(monkeypatch, name: str) -> list[int]:
+    """The node count of every ADD that ``iteration.Sweeps.<name>`` returns, from now on
+    (the list is appended to; clear it between runs)."""
+    sizes: list[int] = []
+    real = getattr(iteration.Sweeps, name)
+
+    def traced(self, x):
+        out = real(self, x)
+        sizes.append(out.node_count())
+        return out
+    monkeypatch.setattr(iteration.Sweeps, name, traced)
+    return sizes
+
+
 def _le(ctx, a, b, tol=1e-9):
     """``a <= b + tol`` on every reachable product state."""
     return (a.gt(b + tol) & ctx.reach) == ctx.enc.zero
@@ -82,14 +96,7 @@ def test_approximate_sweeps_keep_the_value_add_small_on_pickplace_lost(monkeypat
     monkeypatch.setattr(iteration, "LOOP_PASSES", 0)
     game = pickplace_game(3, 7, "lost")
     ctx, maxer, maybe, v0 = _stage(game, "pmax")
-    sizes: list[int] = []
-    real = iteration.Sweeps.__call__
-
-    def traced(self, v):
-        new = real(self, v)
-        sizes.append(new.node_count())
-        return new
-    monkeypatch.setattr(iteration.Sweeps, "__call__", traced)
+    sizes = _trace_sizes(monkeypatch, "__call__")
     # below the size threshold nothing is rounded: the same iterates as exact sweeps
     exact = iteration.value_iteration(ctx, _sub(ctx, maybe, maxer), v0, 1e-7, 100_000,
                                       approximate=False)
